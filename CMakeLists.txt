@@ -1,0 +1,71 @@
+cmake_minimum_required(VERSION 3.18)
+# C is needed: FindHDF5 try-compiles a .c file (style.md §13).
+project(comand VERSION 0.1.0 LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 17)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(COMAND_WITH_TORCH "Build the libtorch stages (the on-demand plugin)" ON)
+option(COMAND_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(COMAND_SANITIZE "Build with ASan+UBSan" OFF)
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_C_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+  set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
+endif()
+
+if(COMAND_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)
+include(ComandHelpers)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(OpenMP REQUIRED)
+find_package(glog REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(nlohmann_json REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(ZLIB REQUIRED)
+find_package(HDF5 REQUIRED COMPONENTS C CXX)
+find_package(Threads REQUIRED)
+
+# The code version that stage caching compares: bump a stage's own version
+# constant when its algorithm changes; this one covers the whole tree.
+set(COMAND_CODE_VERSION "${PROJECT_VERSION}")
+
+if(COMAND_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  include(GoogleTest)
+  enable_testing()
+endif()
+
+# HDF5 as one imported target (FindHDF5 of CMake 3.25 gives variables).
+add_library(comand_hdf5 INTERFACE)
+target_include_directories(comand_hdf5 SYSTEM INTERFACE ${HDF5_INCLUDE_DIRS})
+target_link_libraries(comand_hdf5 INTERFACE ${HDF5_LIBRARIES} ${HDF5_CXX_LIBRARIES})
+target_compile_definitions(comand_hdf5 INTERFACE ${HDF5_DEFINITIONS})
+
+add_subdirectory(pipeline/core)
+add_subdirectory(pipeline/core/motion)
+add_subdirectory(stages)
+if(COMAND_WITH_TORCH)
+  find_package(Torch REQUIRED)
+  add_subdirectory(stages/torch)
+endif()
+add_subdirectory(pipeline)
+if(COMAND_BUILD_TESTS)
+  add_subdirectory(tests)
+endif()
+option(COMAND_BUILD_BENCH "Build the benchmark programs" ON)
+if(COMAND_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()

@@ -1,0 +1,1 @@
+// Owner of the one libtorch precompiled header (style.md §13).

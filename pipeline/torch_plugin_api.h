@@ -1,0 +1,36 @@
+#pragma once
+// The interface between the `comand` binary and its libtorch plugin
+// (libcomand_torch.so, built from stages/torch and eval/torch).
+//
+// Linking libtorch costs ~0.45 s and ~160 MB at process start, so the binary
+// does not link it: commands that need torch open the plugin on demand
+// (pipeline/torch_loader.h). The plugin exports one C symbol,
+// `comand_torch_plugin_api`, returning a pointer to this table. Both sides
+// are built from the same tree with the same compiler, so C++ types may cross.
+
+#include <string>
+
+namespace comand {
+
+constexpr int kTorchPluginAbiVersion = 1;
+
+struct TorchPluginApi {
+  int abi_version;  // kTorchPluginAbiVersion of the plugin's build
+  // libtorch's version string, e.g. "1.13.1".
+  const char* (*libtorch_version)();
+  // Sets libtorch's intra-op threads (0 = all cores: Debian's libtorch starts
+  // with one) and checks that `device` ("cpu" or "cuda[:N]") is usable.
+  // Returns an empty string on success, else the problem.
+  std::string (*configure)(int threads, const std::string& device);
+  // libtorch's current intra-op thread count.
+  int (*num_threads)();
+  // Whether CUDA is usable in this libtorch build.
+  bool (*cuda_available)();
+};
+
+}  // namespace comand
+
+extern "C" {
+// The plugin's entry point.
+const comand::TorchPluginApi* comand_torch_plugin_api();
+}

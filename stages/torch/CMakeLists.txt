@@ -1,0 +1,31 @@
+# comand_torch: the libtorch stages. Only this folder and eval/torch include
+# torch; both reuse one precompiled header.
+add_library(comand_torch_pch STATIC ${PROJECT_SOURCE_DIR}/cmake/torch_pch.cc)
+target_link_libraries(comand_torch_pch PUBLIC torch OpenMP::OpenMP_CXX)
+set_target_properties(comand_torch_pch PROPERTIES POSITION_INDEPENDENT_CODE ON)
+target_compile_options(comand_torch_pch PRIVATE -Wall -Wextra)
+target_precompile_headers(comand_torch_pch PRIVATE
+  <torch/types.h>
+  <torch/nn/module.h>
+  <torch/nn/modules/conv.h>
+  <torch/nn/modules/linear.h>
+  <torch/serialize.h>)
+
+comand_add_library(NAME comand_torch
+  SRCS
+    torch_runtime.cc
+  PUBLIC_DEPS
+    comand_core
+    torch
+    OpenMP::OpenMP_CXX
+)
+target_precompile_headers(comand_torch REUSE_FROM comand_torch_pch)
+
+# The plugin that `comand` opens on demand (pipeline/torch_loader.h).
+add_library(comand_torch_plugin MODULE plugin_api.cc)
+set_target_properties(comand_torch_plugin PROPERTIES
+  OUTPUT_NAME comand_torch
+  LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+target_link_libraries(comand_torch_plugin PRIVATE comand_torch)
+target_compile_options(comand_torch_plugin PRIVATE -Wall -Wextra)
+target_precompile_headers(comand_torch_plugin REUSE_FROM comand_torch_pch)

@@ -1,0 +1,14 @@
+# One GoogleTest binary per module (style.md §12).
+add_library(comand_testing STATIC testing/test_util.cc)
+target_include_directories(comand_testing PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(comand_testing PUBLIC GTest::gtest)
+target_compile_definitions(comand_testing PRIVATE
+  COMAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+  COMAND_BINARY_DIR="${PROJECT_BINARY_DIR}")
+
+# Each module's tests live in their own folder with their own CMakeLists.
+foreach(module core motion mocap pipeline stages)
+  if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
+    add_subdirectory(${module})
+  endif()
+endforeach()
