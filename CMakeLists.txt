@@ -56,6 +56,7 @@ target_compile_definitions(comand_hdf5 INTERFACE ${HDF5_DEFINITIONS})
 
 add_subdirectory(pipeline/core)
 add_subdirectory(pipeline/core/motion)
+add_subdirectory(pipeline/core/mocap)
 add_subdirectory(stages)
 if(COMAND_WITH_TORCH)
   find_package(Torch REQUIRED)

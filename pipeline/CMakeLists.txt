@@ -1,1 +1,35 @@
-# filled as modules land
+# comand_pipeline: the stage engine (stage.h, registry, runner, checkpoints),
+# the on-demand torch loader and the subcommands; main.cc -> `comand`.
+comand_add_library(NAME comand_pipeline
+  SRCS
+    checkpoint.cc
+    registry.cc
+    runner.cc
+    torch_loader.cc
+  PUBLIC_DEPS
+    comand_core
+  PRIVATE_DEPS
+    ${CMAKE_DL_LIBS}
+)
+
+comand_add_library(NAME comand_commands
+  SRCS
+    commands/cli.cc
+    commands/graph_commands.cc
+    commands/pending_commands.cc
+    commands/torch_info_command.cc
+  PUBLIC_DEPS
+    comand_pipeline
+  PRIVATE_DEPS
+    CLI11::CLI11
+)
+
+# The binary does not link libtorch: torch stages live in the plugin
+# libcomand_torch.so beside it, opened on demand (torch_loader.h).
+add_executable(comand main.cc)
+target_link_libraries(comand PRIVATE comand_commands)
+target_compile_options(comand PRIVATE -Wall -Wextra)
+set_target_properties(comand PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
+if(TARGET comand_torch_plugin)
+  add_dependencies(comand comand_torch_plugin)
+endif()

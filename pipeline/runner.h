@@ -1,0 +1,72 @@
+#pragma once
+// Runs the stage graph with caching (architecture.md §2, §4).
+//
+// A stage is reused when its stage.json records the same parameter hash,
+// code version and input hashes as now and every output still has its
+// recorded SHA-256. Otherwise it runs: stage.json is removed first, outputs
+// are written under temporary names and renamed, and stage.json is written
+// last, so a run killed at any point leaves either a complete stage or one
+// that the next run redoes.
+//
+// A stage's content hash (what its users record in "inputs") is the SHA-256
+// of its outputs map, so a stage rerun with identical outputs leaves its
+// users up to date.
+
+#include <filesystem>
+#include <string>
+#include <vector>
+
+#include "pipeline/core/config.h"
+#include "pipeline/registry.h"
+
+namespace comand {
+
+struct RunOptions {
+  std::filesystem::path work_dir;  // default: runs/<config name>
+  std::string until;               // last stage to run (and its inputs); empty: all
+  std::vector<std::string> force;  // stages to rerun; "all" = every stage
+};
+
+enum class StageState { kDone, kStale, kMissing };
+
+struct StageStatus {
+  std::string name;
+  StageState state = StageState::kMissing;
+  std::string reason;  // why stale; for missing stages: "not built yet (...)" when so
+};
+
+// Summary of one `comand run`.
+struct RunSummary {
+  std::vector<std::string> ran, reused, not_built;
+};
+
+class Runner {
+ public:
+  Runner(const Registry& registry, const Config& config, RunOptions options);
+
+  // Runs the graph up to options.until. Throws InputError on bad input and
+  // rethrows a stage's error (that stage stays incomplete).
+  RunSummary Run();
+  // One status per stage of the graph, in graph order.
+  std::vector<StageStatus> Status() const;
+  const std::filesystem::path& work_dir() const { return options_.work_dir; }
+
+ private:
+  struct Snapshot;
+  StageStatus Check(const StageEntry& entry, const Stage& stage, const std::vector<StageStatus>& upstream) const;
+  void RunStage(const StageEntry& entry, Stage* stage);
+
+  const Registry& registry_;
+  const Config& config_;
+  RunOptions options_;
+  std::vector<std::unique_ptr<Stage>> stages_;  // parallel to registry entries; null: not built
+};
+
+// "ingest done", "windows stale: parameters changed", "pae missing".
+std::string FormatStatus(const StageStatus& status);
+
+// Content hash of a completed stage folder (SHA-256 of its outputs map), or
+// "" when the stage has no valid stage.json.
+std::string StageContentHash(const std::filesystem::path& stage_dir);
+
+}  // namespace comand
