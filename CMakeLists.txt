@@ -56,6 +56,8 @@ target_compile_definitions(comand_hdf5 INTERFACE ${HDF5_DEFINITIONS})
 
 add_subdirectory(pipeline/core)
 add_subdirectory(pipeline/core/motion)
+add_subdirectory(pipeline/core/synth)
+add_subdirectory(pipeline/core/text)
 add_subdirectory(pipeline/core/mocap)
 add_subdirectory(stages)
 if(COMAND_WITH_TORCH)

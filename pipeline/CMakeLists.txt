@@ -9,6 +9,7 @@ comand_add_library(NAME comand_pipeline
   PUBLIC_DEPS
     comand_core
   PRIVATE_DEPS
+    comand_stages
     ${CMAKE_DL_LIBS}
 )
 
@@ -16,12 +17,15 @@ comand_add_library(NAME comand_commands
   SRCS
     commands/cli.cc
     commands/graph_commands.cc
+    commands/motion_commands.cc
     commands/pending_commands.cc
     commands/torch_info_command.cc
   PUBLIC_DEPS
     comand_pipeline
   PRIVATE_DEPS
     CLI11::CLI11
+    comand_mocap
+    comand_motion
 )
 
 # The binary does not link libtorch: torch stages live in the plugin

@@ -13,7 +13,9 @@ CheckpointStore::CheckpointStore(fs::path dir, std::string key, int keep_last)
     : dir_(std::move(dir)), key_(std::move(key)), keep_last_(keep_last) {
   std::error_code ec;
   fs::create_directories(dir_, ec);
-  if (ec) throw InputError(dir_.string(), "", "cannot create checkpoint folder: " + ec.message());
+  if (ec)
+    throw InputError(
+        dir_.string(), "", "cannot create checkpoint folder: " + ec.message());
   RemoveTempFiles(dir_.string());
   const fs::path state = dir_ / "state.json";
   if (fs::exists(state)) {
@@ -23,7 +25,8 @@ CheckpointStore::CheckpointStore(fs::path dir, std::string key, int keep_last)
     } catch (const InputError&) {
       j = Json::object();  // unreadable state: start over
     }
-    if (j.value("key", "") == key_ && j.contains("step") && fs::exists(PathFor(j["step"].get<int64_t>()))) {
+    if (j.value("key", "") == key_ && j.contains("step") &&
+        fs::exists(PathFor(j["step"].get<int64_t>()))) {
       latest_ = j["step"].get<int64_t>();
       return;
     }
@@ -35,11 +38,14 @@ std::optional<int64_t> CheckpointStore::LatestStep() const { return latest_; }
 
 fs::path CheckpointStore::PathFor(int64_t step) const {
   char name[64];
-  std::snprintf(name, sizeof(name), "step-%09lld.ckpt", static_cast<long long>(step));
+  std::snprintf(
+      name, sizeof(name), "step-%09lld.ckpt", static_cast<long long>(step));
   return dir_ / name;
 }
 
-fs::path CheckpointStore::TempPathFor(int64_t step) const { return comand::TempPathFor(PathFor(step).string()); }
+fs::path CheckpointStore::TempPathFor(int64_t step) const {
+  return comand::TempPathFor(PathFor(step).string());
+}
 
 void CheckpointStore::WriteState() const {
   Json j = {{"key", key_}};
@@ -66,7 +72,8 @@ void CheckpointStore::Commit(int64_t step) {
 
 void CheckpointStore::Clear() {
   std::error_code ec;
-  for (const auto& entry : fs::directory_iterator(dir_, ec)) fs::remove_all(entry.path(), ec);
+  for (const auto& entry : fs::directory_iterator(dir_, ec))
+    fs::remove_all(entry.path(), ec);
   latest_.reset();
   WriteState();
 }

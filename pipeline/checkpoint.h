@@ -20,7 +20,9 @@ namespace comand {
 class CheckpointStore {
  public:
   // Opens (creating) `dir`. Clears it if its recorded key differs from `key`.
-  CheckpointStore(std::filesystem::path dir, std::string key, int keep_last = 2);
+  CheckpointStore(std::filesystem::path dir,
+                  std::string key,
+                  int keep_last = 2);
 
   // The last committed step, if any.
   std::optional<int64_t> LatestStep() const;

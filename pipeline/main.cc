@@ -1,9 +1,9 @@
 // The `comand` executable: one binary with subcommands (style.md §2).
 
-#include <glog/logging.h>
-
 #include <cstdlib>
 #include <exception>
+
+#include <glog/logging.h>
 
 #include "pipeline/commands/commands.h"
 #include "pipeline/core/error.h"

@@ -1,18 +1,21 @@
 #include "pipeline/registry.h"
 
-#include <glog/logging.h>
-
 #include <algorithm>
 #include <set>
 
+#include <glog/logging.h>
+
 #include "pipeline/core/error.h"
+#include "stages/ingest/ingest_stage.h"
 
 namespace comand {
 
-Registry::Registry(std::vector<StageEntry> entries) : entries_(std::move(entries)) {
+Registry::Registry(std::vector<StageEntry> entries)
+    : entries_(std::move(entries)) {
   std::set<std::string> seen;
   for (const auto& e : entries_) {
-    for (const auto& in : e.inputs) CHECK(seen.count(in)) << e.name << " lists " << in << " before it";
+    for (const auto& in : e.inputs)
+      CHECK(seen.count(in)) << e.name << " lists " << in << " before it";
     CHECK(seen.insert(e.name).second) << "duplicate stage " << e.name;
   }
 }
@@ -30,16 +33,20 @@ std::vector<std::string> Registry::Names() const {
   return names;
 }
 
-std::vector<std::string> Registry::Closure(const std::string& source, const std::string& name) const {
+std::vector<std::string> Registry::Closure(const std::string& source,
+                                           const std::string& name) const {
   if (Find(name) == nullptr) {
     std::string known;
-    for (const auto& e : entries_) known += (known.empty() ? "" : ", ") + e.name;
-    throw InputError(source, "", "unknown stage '" + name + "' (stages: " + known + ")");
+    for (const auto& e : entries_)
+      known += (known.empty() ? "" : ", ") + e.name;
+    throw InputError(
+        source, "", "unknown stage '" + name + "' (stages: " + known + ")");
   }
   std::set<std::string> needed = {name};
   // Entries are topologically ordered, so one backward sweep suffices.
   for (auto it = entries_.rbegin(); it != entries_.rend(); ++it) {
-    if (needed.count(it->name)) needed.insert(it->inputs.begin(), it->inputs.end());
+    if (needed.count(it->name))
+      needed.insert(it->inputs.begin(), it->inputs.end());
   }
   std::vector<std::string> out;
   for (const auto& e : entries_) {
@@ -50,18 +57,52 @@ std::vector<std::string> Registry::Closure(const std::string& source, const std:
 
 Registry DefaultRegistry() {
   std::vector<StageEntry> e;
-  e.push_back({"ingest", {}, false, "issue #3 (motion data)", nullptr});
-  e.push_back({"windows", {"ingest"}, false, "issue #4 (windows, PAE, latents)", nullptr});
-  e.push_back({"pae", {"ingest", "windows"}, true, "issue #4 (windows, PAE, latents)", nullptr});
-  e.push_back({"latents", {"ingest", "windows", "pae"}, true, "issue #4 (windows, PAE, latents)", nullptr});
-  e.push_back({"clusters", {"ingest", "latents"}, false, "issue #5 (action clusters)", nullptr});
-  e.push_back({"l2m", {"ingest", "latents"}, true, "issue #8 (synthesis)", nullptr});
-  e.push_back({"t2l", {"ingest", "latents"}, true, "issue #8 (synthesis)", nullptr});
-  e.push_back({"generate", {"ingest", "latents", "clusters", "l2m", "t2l"}, true, "issue #8 (synthesis)", nullptr});
-  e.push_back({"ik", {"generate"}, false, "issue #6 (inverse kinematics)", nullptr});
-  e.push_back({"evaluator", {"ingest"}, true, "issue #7 (evaluation)", nullptr});
-  e.push_back({"evaluate", {"ingest", "ik", "evaluator"}, true, "issue #7 (evaluation)", nullptr});
-  e.push_back({"report", {"clusters", "evaluate"}, false, "issue #7 (evaluation)", nullptr});
+  e.push_back({"ingest", {}, false, "", [](const Config& c) {
+                 return stages::MakeIngestStage(c);
+               }});
+  e.push_back({"windows",
+               {"ingest"},
+               false,
+               "issue #4 (windows, PAE, latents)",
+               nullptr});
+  e.push_back({"pae",
+               {"ingest", "windows"},
+               true,
+               "issue #4 (windows, PAE, latents)",
+               nullptr});
+  e.push_back({"latents",
+               {"ingest", "windows", "pae"},
+               true,
+               "issue #4 (windows, PAE, latents)",
+               nullptr});
+  e.push_back({"clusters",
+               {"ingest", "latents"},
+               false,
+               "issue #5 (action clusters)",
+               nullptr});
+  e.push_back(
+      {"l2m", {"ingest", "latents"}, true, "issue #8 (synthesis)", nullptr});
+  e.push_back(
+      {"t2l", {"ingest", "latents"}, true, "issue #8 (synthesis)", nullptr});
+  e.push_back({"generate",
+               {"ingest", "latents", "clusters", "l2m", "t2l"},
+               true,
+               "issue #8 (synthesis)",
+               nullptr});
+  e.push_back(
+      {"ik", {"generate"}, false, "issue #6 (inverse kinematics)", nullptr});
+  e.push_back(
+      {"evaluator", {"ingest"}, true, "issue #7 (evaluation)", nullptr});
+  e.push_back({"evaluate",
+               {"ingest", "ik", "evaluator"},
+               true,
+               "issue #7 (evaluation)",
+               nullptr});
+  e.push_back({"report",
+               {"clusters", "evaluate"},
+               false,
+               "issue #7 (evaluation)",
+               nullptr});
   return Registry(std::move(e));
 }
 

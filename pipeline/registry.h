@@ -32,7 +32,8 @@ class Registry {
   const StageEntry* Find(const std::string& name) const;
   // `name` and everything it needs, in graph order. Throws InputError on an
   // unknown name (listing the known ones); `source` names the flag.
-  std::vector<std::string> Closure(const std::string& source, const std::string& name) const;
+  std::vector<std::string> Closure(const std::string& source,
+                                   const std::string& name) const;
   std::vector<std::string> Names() const;
 
  private:

@@ -23,7 +23,7 @@ namespace comand {
 
 struct RunOptions {
   std::filesystem::path work_dir;  // default: runs/<config name>
-  std::string until;               // last stage to run (and its inputs); empty: all
+  std::string until;  // last stage to run (and its inputs); empty: all
   std::vector<std::string> force;  // stages to rerun; "all" = every stage
 };
 
@@ -32,7 +32,8 @@ enum class StageState { kDone, kStale, kMissing };
 struct StageStatus {
   std::string name;
   StageState state = StageState::kMissing;
-  std::string reason;  // why stale; for missing stages: "not built yet (...)" when so
+  std::string
+      reason;  // why stale; for missing stages: "not built yet (...)" when so
 };
 
 // Summary of one `comand run`.
@@ -53,13 +54,16 @@ class Runner {
 
  private:
   struct Snapshot;
-  StageStatus Check(const StageEntry& entry, const Stage& stage, const std::vector<StageStatus>& upstream) const;
+  StageStatus Check(const StageEntry& entry,
+                    const Stage& stage,
+                    const std::vector<StageStatus>& upstream) const;
   void RunStage(const StageEntry& entry, Stage* stage);
 
   const Registry& registry_;
   const Config& config_;
   RunOptions options_;
-  std::vector<std::unique_ptr<Stage>> stages_;  // parallel to registry entries; null: not built
+  std::vector<std::unique_ptr<Stage>>
+      stages_;  // parallel to registry entries; null: not built
 };
 
 // "ingest done", "windows stale: parameters changed", "pae missing".

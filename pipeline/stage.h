@@ -1,5 +1,6 @@
 #pragma once
-// The stage interface of the pipeline graph (style.md §5, architecture.md §1, §4).
+// The stage interface of the pipeline graph (style.md §5, architecture.md §1,
+// §4).
 //
 // A stage is constructed from validated options, declares the stages it reads
 // from, and writes its outputs into its own folder of the work directory. The
@@ -32,7 +33,9 @@ struct RunContext {
   CheckpointStore* checkpoints = nullptr;
 
   // Folder of an upstream stage's outputs.
-  std::filesystem::path InputDir(const std::string& stage) const { return work_dir / stage; }
+  std::filesystem::path InputDir(const std::string& stage) const {
+    return work_dir / stage;
+  }
 };
 
 struct StageReport {

@@ -1,13 +1,13 @@
 #include "pipeline/torch_loader.h"
 
-#include <dlfcn.h>
-#include <unistd.h>
-
 #include <cstdlib>
 #include <filesystem>
 #include <fstream>
 #include <mutex>
 #include <string>
+
+#include <dlfcn.h>
+#include <unistd.h>
 
 #include "pipeline/core/error.h"
 
@@ -33,19 +33,23 @@ const TorchPluginApi& LoadTorchPlugin() {
     const fs::path path = PluginPath();
     void* handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
     if (handle == nullptr) {
-      error = path.string() + ": cannot load the libtorch plugin (" + dlerror() +
+      error = path.string() + ": cannot load the libtorch plugin (" +
+              dlerror() +
               "); rebuild with COMAND_WITH_TORCH=ON or set COMAND_TORCH_PLUGIN";
       return;
     }
     using Entry = const TorchPluginApi* (*)();
-    auto entry = reinterpret_cast<Entry>(dlsym(handle, "comand_torch_plugin_api"));
+    auto entry =
+        reinterpret_cast<Entry>(dlsym(handle, "comand_torch_plugin_api"));
     if (entry == nullptr) {
-      error = path.string() + ": not a comand torch plugin (no comand_torch_plugin_api)";
+      error = path.string() +
+              ": not a comand torch plugin (no comand_torch_plugin_api)";
       return;
     }
     const TorchPluginApi* table = entry();
     if (table->abi_version != kTorchPluginAbiVersion) {
-      error = path.string() + ": plugin ABI " + std::to_string(table->abi_version) + ", binary expects " +
+      error = path.string() + ": plugin ABI " +
+              std::to_string(table->abi_version) + ", binary expects " +
               std::to_string(kTorchPluginAbiVersion) + " (stale build?)";
       return;
     }
@@ -59,7 +63,9 @@ bool TorchLoaded() {
   std::ifstream maps("/proc/self/maps");
   std::string line;
   while (std::getline(maps, line)) {
-    if (line.find("libtorch") != std::string::npos && line.find("libcomand_torch") == std::string::npos) return true;
+    if (line.find("libtorch") != std::string::npos &&
+        line.find("libcomand_torch") == std::string::npos)
+      return true;
   }
   return false;
 }

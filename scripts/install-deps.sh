@@ -1,13 +1,10 @@
 #!/usr/bin/env bash
-# Installs everything comand needs on Debian 12, idempotently: only missing
-# Debian packages are installed, and the word-vector table is fetched and
-# converted once into the cache (COMAND_CACHE, default ~/.cache/comand).
-# Usage: scripts/install-deps.sh [--no-vectors]
+# Installs the Debian packages comand needs on Debian 12, idempotently: only
+# missing packages are installed (as root; a clear message otherwise). The
+# word vectors need the built converter, so they come later: `make vectors`
+# (scripts/fetch-word-vectors.sh). Usage: scripts/install-deps.sh
 set -euo pipefail
 
-here="$(cd "$(dirname "${BASH_SOURCE[0]}")" && pwd)"
-want_vectors=1
-[[ "${1:-}" == "--no-vectors" ]] && want_vectors=0
 
 packages=(
   build-essential cmake ccache pkg-config clang-format clang-tidy
@@ -62,15 +59,11 @@ fi
 
 # Node and npm only where npm is missing: the image's Node conflicts with
 # Debian's npm package.
-if ((want_vectors)) && ! command -v npm >/dev/null 2>&1; then
+if ! command -v npm >/dev/null 2>&1; then
   if [[ $(id -u) -ne 0 ]]; then
     echo "install-deps: npm is missing; run as root to install it" >&2
     exit 1
   fi
   apt-get install -y -qq --no-install-recommends nodejs npm
-fi
-
-if ((want_vectors)); then
-  "$here/fetch-word-vectors.sh"
 fi
 echo "install-deps: done"

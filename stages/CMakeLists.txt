@@ -1,1 +1,21 @@
-# filled as modules land
+# comand_stages: the stages without libtorch (ingest, ...). Torch stages are
+# in stages/torch.
+comand_add_library(NAME comand_stages
+  SRCS
+    ingest/bvh_source.cc
+    ingest/humanml3d_source.cc
+    ingest/ingest_options.cc
+    ingest/ingest_source.cc
+    ingest/ingest_stage.cc
+    ingest/motion_store.cc
+    ingest/splits.cc
+    ingest/synthetic_source.cc
+  PUBLIC_DEPS
+    comand_core
+    comand_motion
+    comand_mocap
+    comand_synth
+    comand_text
+  PRIVATE_DEPS
+    comand_hdf5
+)

@@ -9,7 +9,8 @@ namespace comand {
 int RunCommand(int argc, char** argv) {
   CLI::App app{
       "comand: Controllable Action-aware Manifold for 3D motion synthesis.\n"
-      "An offline pipeline: ingest -> windows -> PAE -> latents -> clusters, L2M, T2L ->\n"
+      "An offline pipeline: ingest -> windows -> PAE -> latents -> clusters, "
+      "L2M, T2L ->\n"
       "generate -> IK -> evaluator -> evaluate -> report. See README.md."};
   app.name("comand");
   app.require_subcommand(1);
@@ -17,9 +18,12 @@ int RunCommand(int argc, char** argv) {
   app.add_flag("-q,--quiet", quiet, "Only warnings and errors");
   app.add_flag("-v,--verbose", verbose, "Detailed logs");
   app.parse_complete_callback([&] {
-    SetVerbosity(quiet ? Verbosity::kQuiet : verbose ? Verbosity::kVerbose : Verbosity::kNormal);
+    SetVerbosity(quiet     ? Verbosity::kQuiet
+                 : verbose ? Verbosity::kVerbose
+                           : Verbosity::kNormal);
   });
   AddGraphCommands(&app);
+  AddMotionCommands(&app);
   AddPendingCommands(&app);
   AddTorchInfoCommand(&app);
   try {

@@ -12,9 +12,10 @@ namespace comand {
 // Parses argv and runs the chosen subcommand. Returns the exit status.
 int RunCommand(int argc, char** argv);
 
-void AddGraphCommands(CLI::App* app);    // run, status
-void AddMotionCommands(CLI::App* app);   // features, recover, bvh
-void AddPendingCommands(CLI::App* app);  // ik, metrics, generate, compose, embed
+void AddGraphCommands(CLI::App* app);   // run, status
+void AddMotionCommands(CLI::App* app);  // features, recover, bvh
+void AddPendingCommands(
+    CLI::App* app);  // ik, metrics, generate, compose, embed
 void AddTorchInfoCommand(CLI::App* app);  // torch-info
 
 }  // namespace comand

@@ -1,9 +1,9 @@
 // `comand run` and `comand status`.
 
+#include <iostream>
+
 #include <CLI/CLI.hpp>
 #include <glog/logging.h>
-
-#include <iostream>
 
 #include "pipeline/commands/commands.h"
 #include "pipeline/core/config.h"
@@ -26,34 +26,51 @@ void DoRun(const GraphArgs& a) {
   Runner runner(registry, config, {a.work_dir, a.until, a.force});
   const RunSummary s = runner.Run();
   std::string not_built;
-  for (const auto& n : s.not_built) not_built += (not_built.empty() ? "" : ", ") + n;
-  if (!not_built.empty()) LOG(WARNING) << "not built in this version (skipped): " << not_built;
-  LOG(INFO) << "run " << config.name() << ": " << s.ran.size() << " stages ran, " << s.reused.size()
-            << " reused, " << s.not_built.size() << " not built; outputs in " << runner.work_dir().string();
+  for (const auto& n : s.not_built)
+    not_built += (not_built.empty() ? "" : ", ") + n;
+  if (!not_built.empty())
+    LOG(WARNING) << "not built in this version (skipped): " << not_built;
+  LOG(INFO) << "run " << config.name() << ": " << s.ran.size()
+            << " stages ran, " << s.reused.size() << " reused, "
+            << s.not_built.size() << " not built; outputs in "
+            << runner.work_dir().string();
 }
 
 void DoStatus(const GraphArgs& a) {
   const Config config = Config::Load(a.config, a.sets);
   const Registry registry = DefaultRegistry();
   Runner runner(registry, config, {a.work_dir, "", {}});
-  for (const StageStatus& s : runner.Status()) std::cout << FormatStatus(s) << "\n";
+  for (const StageStatus& s : runner.Status())
+    std::cout << FormatStatus(s) << "\n";
 }
 
 }  // namespace
 
 void AddGraphCommands(CLI::App* app) {
   auto args = std::make_shared<GraphArgs>();
-  CLI::App* run = app->add_subcommand("run", "Run the stage graph; unchanged stages are reused");
-  run->add_option("config", args->config, "Config file (configs/default.yaml)")->required();
-  run->add_option("--workdir", args->work_dir, "Work directory (default runs/<config name>)");
-  run->add_option("--until", args->until, "Last stage to run (with everything it needs)");
-  run->add_option("--force", args->force, "Rerun STAGE even if up to date ('all' for every stage)");
-  run->add_option("--set", args->sets, "Override a config key: --set pae.epochs=3 (repeatable)");
+  CLI::App* run = app->add_subcommand(
+      "run", "Run the stage graph; unchanged stages are reused");
+  run->add_option("config", args->config, "Config file (configs/default.yaml)")
+      ->required();
+  run->add_option("--workdir",
+                  args->work_dir,
+                  "Work directory (default runs/<config name>)");
+  run->add_option(
+      "--until", args->until, "Last stage to run (with everything it needs)");
+  run->add_option("--force",
+                  args->force,
+                  "Rerun STAGE even if up to date ('all' for every stage)");
+  run->add_option("--set",
+                  args->sets,
+                  "Override a config key: --set pae.epochs=3 (repeatable)");
   run->callback([args] { DoRun(*args); });
 
-  CLI::App* status = app->add_subcommand("status", "Show each stage: done / stale (why) / missing");
+  CLI::App* status = app->add_subcommand(
+      "status", "Show each stage: done / stale (why) / missing");
   status->add_option("config", args->config, "Config file")->required();
-  status->add_option("--workdir", args->work_dir, "Work directory (default runs/<config name>)");
+  status->add_option("--workdir",
+                     args->work_dir,
+                     "Work directory (default runs/<config name>)");
   status->add_option("--set", args->sets, "Override a config key (as for run)");
   status->callback([args] { DoStatus(*args); });
 }

@@ -9,22 +9,39 @@
 namespace comand {
 namespace {
 
-void AddPending(CLI::App* app, const char* name, const char* what, const char* planned) {
-  CLI::App* sub = app->add_subcommand(name, std::string(what) + " [not built yet: " + planned + "]");
+void AddPending(CLI::App* app,
+                const char* name,
+                const char* what,
+                const char* planned) {
+  CLI::App* sub = app->add_subcommand(
+      name, std::string(what) + " [not built yet: " + planned + "]");
   sub->allow_extras();
-  const std::string message =
-      std::string("comand ") + name + ": not built in this version (" + planned + ")";
+  const std::string message = std::string("comand ") + name +
+                              ": not built in this version (" + planned + ")";
   sub->callback([message] { throw NotAvailableError(message); });
 }
 
 }  // namespace
 
 void AddPendingCommands(CLI::App* app) {
-  AddPending(app, "ik", "Joint positions -> rotations -> full 263-d features", "issue #6, inverse kinematics");
-  AddPending(app, "metrics", "Metric math on given embeddings (JSON on stdout)", "issue #7, evaluation");
-  AddPending(app, "embed", "Evaluator embeddings from given inputs", "issue #7, evaluation");
-  AddPending(app, "generate", "Text -> motion (.npy or .bvh)", "issue #8, synthesis");
-  AddPending(app, "compose", "A timeline of actions -> one motion", "issue #8, synthesis");
+  AddPending(app,
+             "ik",
+             "Joint positions -> rotations -> full 263-d features",
+             "issue #6, inverse kinematics");
+  AddPending(app,
+             "metrics",
+             "Metric math on given embeddings (JSON on stdout)",
+             "issue #7, evaluation");
+  AddPending(app,
+             "embed",
+             "Evaluator embeddings from given inputs",
+             "issue #7, evaluation");
+  AddPending(
+      app, "generate", "Text -> motion (.npy or .bvh)", "issue #8, synthesis");
+  AddPending(app,
+             "compose",
+             "A timeline of actions -> one motion",
+             "issue #8, synthesis");
 }
 
 }  // namespace comand

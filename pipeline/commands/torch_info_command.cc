@@ -1,9 +1,9 @@
 // `comand torch-info`: opens the libtorch plugin and reports what it sees.
 // It is the one subcommand besides the torch stages that loads libtorch.
 
-#include <CLI/CLI.hpp>
-
 #include <iostream>
+
+#include <CLI/CLI.hpp>
 
 #include "pipeline/commands/commands.h"
 #include "pipeline/core/error.h"
@@ -14,8 +14,12 @@ namespace comand {
 void AddTorchInfoCommand(CLI::App* app) {
   auto threads = std::make_shared<int>(0);
   auto device = std::make_shared<std::string>("cpu");
-  CLI::App* sub = app->add_subcommand("torch-info", "Load the libtorch plugin and print version, threads, devices");
-  sub->add_option("--threads", *threads, "Intra-op threads to set (0 = all cores)")->check(CLI::NonNegativeNumber);
+  CLI::App* sub = app->add_subcommand(
+      "torch-info",
+      "Load the libtorch plugin and print version, threads, devices");
+  sub->add_option(
+         "--threads", *threads, "Intra-op threads to set (0 = all cores)")
+      ->check(CLI::NonNegativeNumber);
   sub->add_option("--device", *device, "Device to check: cpu, cuda, cuda:N");
   sub->callback([threads, device] {
     const TorchPluginApi& api = LoadTorchPlugin();
@@ -23,7 +27,8 @@ void AddTorchInfoCommand(CLI::App* app) {
     if (!problem.empty()) throw InputError("--device", "", problem);
     std::cout << "libtorch " << api.libtorch_version() << "\n"
               << "threads " << api.num_threads() << "\n"
-              << "cuda " << (api.cuda_available() ? "available" : "not available") << "\n"
+              << "cuda "
+              << (api.cuda_available() ? "available" : "not available") << "\n"
               << "device " << *device << "\n";
   });
 }

@@ -11,7 +11,9 @@
 namespace comand {
 namespace {
 
-std::string Join(const std::string& a, const std::string& b) { return a.empty() ? b : a + "." + b; }
+std::string Join(const std::string& a, const std::string& b) {
+  return a.empty() ? b : a + "." + b;
+}
 
 std::string ScalarText(const YAML::Node& node) {
   if (node.IsScalar()) return node.Scalar();
@@ -23,17 +25,29 @@ std::string ScalarText(const YAML::Node& node) {
 template <typename T>
 const char* TypeName();
 template <>
-const char* TypeName<bool>() { return "a boolean (true/false)"; }
+const char* TypeName<bool>() {
+  return "a boolean (true/false)";
+}
 template <>
-const char* TypeName<int>() { return "an integer"; }
+const char* TypeName<int>() {
+  return "an integer";
+}
 template <>
-const char* TypeName<int64_t>() { return "an integer"; }
+const char* TypeName<int64_t>() {
+  return "an integer";
+}
 template <>
-const char* TypeName<uint64_t>() { return "a non-negative integer"; }
+const char* TypeName<uint64_t>() {
+  return "a non-negative integer";
+}
 template <>
-const char* TypeName<double>() { return "a number"; }
+const char* TypeName<double>() {
+  return "a number";
+}
 template <>
-const char* TypeName<std::string>() { return "a string"; }
+const char* TypeName<std::string>() {
+  return "a string";
+}
 
 // yaml-cpp converts "1.5" to int by truncation in some versions and accepts
 // "yes" as a bool; be strict instead.
@@ -60,7 +74,9 @@ bool ParseScalar(const YAML::Node& node, T* out) {
       } else {
         const long long v = std::stoll(s, &used);
         if (used != s.size()) return false;
-        if (v < std::numeric_limits<T>::min() || v > std::numeric_limits<T>::max()) return false;
+        if (v < std::numeric_limits<T>::min() ||
+            v > std::numeric_limits<T>::max())
+          return false;
         *out = static_cast<T>(v);
       }
     } catch (const std::exception&) {
@@ -85,10 +101,17 @@ ConfigNode::ConfigNode(YAML::Node node,
                        std::string file,
                        std::string path,
                        std::shared_ptr<const OverrideSources> overrides)
-    : node_(std::move(node)), file_(std::move(file)), path_(std::move(path)), overrides_(std::move(overrides)) {}
+    : node_(std::move(node)),
+      file_(std::move(file)),
+      path_(std::move(path)),
+      overrides_(std::move(overrides)) {}
 
-ConfigNode ConfigNode::Detached(const std::string& source, const std::string& path) {
-  return ConfigNode(YAML::Node(YAML::NodeType::Map), source, path, std::make_shared<OverrideSources>());
+ConfigNode ConfigNode::Detached(const std::string& source,
+                                const std::string& path) {
+  return ConfigNode(YAML::Node(YAML::NodeType::Map),
+                    source,
+                    path,
+                    std::make_shared<OverrideSources>());
 }
 
 std::string ConfigNode::source() const {
@@ -96,8 +119,10 @@ std::string ConfigNode::source() const {
     const auto it = overrides_->find(path_);
     if (it != overrides_->end()) return it->second;
   }
-  if (node_.IsDefined() && !node_.IsNull() && node_.Mark().line >= 0 && node_.Mark().pos >= 0 &&
-      !(node_.IsMap() && node_.size() == 0 && node_.Mark().line == 0 && node_.Mark().pos == 0)) {
+  if (node_.IsDefined() && !node_.IsNull() && node_.Mark().line >= 0 &&
+      node_.Mark().pos >= 0 &&
+      !(node_.IsMap() && node_.size() == 0 && node_.Mark().line == 0 &&
+        node_.Mark().pos == 0)) {
     return file_ + ":" + std::to_string(node_.Mark().line + 1);
   }
   return file_;
@@ -110,32 +135,43 @@ std::string ConfigNode::SourceOf(const std::string& key) const {
   }
   if (node_.IsMap()) {
     for (auto it = node_.begin(); it != node_.end(); ++it) {
-      if (it->first.Scalar() == key) return file_ + ":" + std::to_string(it->first.Mark().line + 1);
+      if (it->first.Scalar() == key)
+        return file_ + ":" + std::to_string(it->first.Mark().line + 1);
     }
   }
   return source();
 }
 
-std::string ConfigNode::KeyPath(const std::string& key) const { return Join(path_, key); }
+std::string ConfigNode::KeyPath(const std::string& key) const {
+  return Join(path_, key);
+}
 
-bool ConfigNode::Has(const std::string& key) const { return node_.IsMap() && node_[key].IsDefined(); }
+bool ConfigNode::Has(const std::string& key) const {
+  return node_.IsMap() && node_[key].IsDefined();
+}
 
 template <typename T>
 void ConfigNode::Read(const std::string& key, T* out) const {
   if (!Has(key)) return;
   const YAML::Node value = node_[key];
-  if constexpr (std::is_same_v<T, std::vector<int>> || std::is_same_v<T, std::vector<double>> ||
+  if constexpr (std::is_same_v<T, std::vector<int>> ||
+                std::is_same_v<T, std::vector<double>> ||
                 std::is_same_v<T, std::vector<std::string>>) {
     using E = typename T::value_type;
     if (!value.IsSequence()) {
-      throw InputError(SourceOf(key), KeyPath(key), std::string("expected a list of ") + TypeName<E>() + "s, got '" + ScalarText(value) + "'");
+      throw InputError(SourceOf(key),
+                       KeyPath(key),
+                       std::string("expected a list of ") + TypeName<E>() +
+                           "s, got '" + ScalarText(value) + "'");
     }
     T result;
     for (size_t i = 0; i < value.size(); ++i) {
       E e{};
       if (!ParseScalar(value[i], &e)) {
-        throw InputError(SourceOf(key), KeyPath(key) + "[" + std::to_string(i) + "]",
-                         "cannot parse '" + ScalarText(value[i]) + "' as " + TypeName<E>());
+        throw InputError(
+            SourceOf(key),
+            KeyPath(key) + "[" + std::to_string(i) + "]",
+            "cannot parse '" + ScalarText(value[i]) + "' as " + TypeName<E>());
       }
       result.push_back(e);
     }
@@ -143,7 +179,10 @@ void ConfigNode::Read(const std::string& key, T* out) const {
   } else {
     T v{};
     if (!ParseScalar(value, &v)) {
-      throw InputError(SourceOf(key), KeyPath(key), "cannot parse '" + ScalarText(value) + "' as " + TypeName<T>());
+      throw InputError(
+          SourceOf(key),
+          KeyPath(key),
+          "cannot parse '" + ScalarText(value) + "' as " + TypeName<T>());
     }
     *out = v;
   }
@@ -154,18 +193,26 @@ template void ConfigNode::Read<int>(const std::string&, int*) const;
 template void ConfigNode::Read<int64_t>(const std::string&, int64_t*) const;
 template void ConfigNode::Read<uint64_t>(const std::string&, uint64_t*) const;
 template void ConfigNode::Read<double>(const std::string&, double*) const;
-template void ConfigNode::Read<std::string>(const std::string&, std::string*) const;
-template void ConfigNode::Read<std::vector<int>>(const std::string&, std::vector<int>*) const;
-template void ConfigNode::Read<std::vector<double>>(const std::string&, std::vector<double>*) const;
-template void ConfigNode::Read<std::vector<std::string>>(const std::string&, std::vector<std::string>*) const;
+template void ConfigNode::Read<std::string>(const std::string&,
+                                            std::string*) const;
+template void ConfigNode::Read<std::vector<int>>(const std::string&,
+                                                 std::vector<int>*) const;
+template void ConfigNode::Read<std::vector<double>>(const std::string&,
+                                                    std::vector<double>*) const;
+template void ConfigNode::Read<std::vector<std::string>>(
+    const std::string&, std::vector<std::string>*) const;
 
 ConfigNode ConfigNode::Child(const std::string& key) const {
   if (!Has(key) || node_[key].IsNull()) {
-    return ConfigNode(YAML::Node(YAML::NodeType::Map), file_, KeyPath(key), overrides_);
+    return ConfigNode(
+        YAML::Node(YAML::NodeType::Map), file_, KeyPath(key), overrides_);
   }
   const YAML::Node child = node_[key];
   if (!child.IsMap()) {
-    throw InputError(SourceOf(key), KeyPath(key), "expected a section (mapping), got '" + ScalarText(child) + "'");
+    throw InputError(
+        SourceOf(key),
+        KeyPath(key),
+        "expected a section (mapping), got '" + ScalarText(child) + "'");
   }
   return ConfigNode(child, file_, KeyPath(key), overrides_);
 }
@@ -173,46 +220,57 @@ ConfigNode ConfigNode::Child(const std::string& key) const {
 std::vector<std::string> ConfigNode::Keys() const {
   std::vector<std::string> keys;
   if (!node_.IsMap()) return keys;
-  for (auto it = node_.begin(); it != node_.end(); ++it) keys.push_back(it->first.Scalar());
+  for (auto it = node_.begin(); it != node_.end(); ++it)
+    keys.push_back(it->first.Scalar());
   return keys;
 }
 
-void ConfigNode::RejectUnknownKeys(std::initializer_list<const char*> allowed) const {
+void ConfigNode::RejectUnknownKeys(
+    std::initializer_list<const char*> allowed) const {
   RejectUnknownKeys(std::vector<std::string>(allowed.begin(), allowed.end()));
 }
 
-void ConfigNode::RejectUnknownKeys(const std::vector<std::string>& allowed) const {
+void ConfigNode::RejectUnknownKeys(
+    const std::vector<std::string>& allowed) const {
   for (const std::string& key : Keys()) {
     if (std::find(allowed.begin(), allowed.end(), key) == allowed.end()) {
       std::string list;
       for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + a;
-      throw InputError(SourceOf(key), KeyPath(key), "unknown key (allowed: " + list + ")");
+      throw InputError(
+          SourceOf(key), KeyPath(key), "unknown key (allowed: " + list + ")");
     }
   }
 }
 
 // ------------------------------------------------------------------ Config
 
-Config Config::Load(const std::string& path, const std::vector<std::string>& sets) {
+Config Config::Load(const std::string& path,
+                    const std::vector<std::string>& sets) {
   std::error_code ec;
-  if (!std::filesystem::is_regular_file(path, ec)) throw InputError(path, "", "config file not found");
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw InputError(path, "", "config file not found");
   std::ifstream in(path);
   std::stringstream ss;
   ss << in.rdbuf();
   return FromString(path, ss.str(), sets);
 }
 
-Config Config::FromString(const std::string& source, const std::string& yaml, const std::vector<std::string>& sets) {
+Config Config::FromString(const std::string& source,
+                          const std::string& yaml,
+                          const std::vector<std::string>& sets) {
   Config c;
   c.path_ = source;
   c.overrides_ = std::make_shared<OverrideSources>();
   try {
     c.root_ = YAML::Load(yaml);
   } catch (const YAML::Exception& e) {
-    throw InputError(source + ":" + std::to_string(e.mark.line + 1), "", "YAML syntax error: " + e.msg);
+    throw InputError(source + ":" + std::to_string(e.mark.line + 1),
+                     "",
+                     "YAML syntax error: " + e.msg);
   }
   if (c.root_.IsNull()) c.root_ = YAML::Node(YAML::NodeType::Map);
-  if (!c.root_.IsMap()) throw InputError(source, "", "a config must be a mapping of sections");
+  if (!c.root_.IsMap())
+    throw InputError(source, "", "a config must be a mapping of sections");
   for (const std::string& s : sets) c.ApplySet(s);
   c.ReadGlobals();
   return c;
@@ -221,7 +279,8 @@ Config Config::FromString(const std::string& source, const std::string& yaml, co
 void Config::ApplySet(const std::string& assignment) {
   const std::string flag = "--set " + assignment;
   const size_t eq = assignment.find('=');
-  if (eq == std::string::npos || eq == 0) throw InputError(flag, "", "expected key=value");
+  if (eq == std::string::npos || eq == 0)
+    throw InputError(flag, "", "expected key=value");
   const std::string key = assignment.substr(0, eq);
   const std::string text = assignment.substr(eq + 1);
   YAML::Node value;
@@ -245,7 +304,8 @@ void Config::ApplySet(const std::string& assignment) {
       node[parts[i]] = YAML::Node(YAML::NodeType::Map);
       (*overrides_)[dotted] = flag;
     }
-    if (!node[parts[i]].IsMap()) throw InputError(flag, dotted, "is not a section");
+    if (!node[parts[i]].IsMap())
+      throw InputError(flag, dotted, "is not a section");
     node.reset(node[parts[i]]);
   }
   node[parts.back()] = value;
@@ -259,25 +319,38 @@ void Config::ReadGlobals() {
   root.Read("seed", &global_.seed);
   CheckGe(root, "threads", global_.threads, 0);
   if (global_.device != "cpu" && global_.device.rfind("cuda", 0) != 0) {
-    throw InputError(root.SourceOf("device"), "device", "expected cpu, cuda or cuda:N, got '" + global_.device + "'");
+    throw InputError(
+        root.SourceOf("device"),
+        "device",
+        "expected cpu, cuda or cuda:N, got '" + global_.device + "'");
   }
 }
 
-std::string Config::name() const { return std::filesystem::path(path_).stem().string(); }
+std::string Config::name() const {
+  return std::filesystem::path(path_).stem().string();
+}
 
-ConfigNode Config::Root() const { return ConfigNode(root_, path_, "", overrides_); }
+ConfigNode Config::Root() const {
+  return ConfigNode(root_, path_, "", overrides_);
+}
 
-ConfigNode Config::Section(const std::string& name) const { return Root().Child(name); }
+ConfigNode Config::Section(const std::string& name) const {
+  return Root().Child(name);
+}
 
-void Config::RejectUnknownSections(const std::vector<std::string>& sections) const {
+void Config::RejectUnknownSections(
+    const std::vector<std::string>& sections) const {
   std::vector<std::string> allowed = {"device", "threads", "seed"};
   allowed.insert(allowed.end(), sections.begin(), sections.end());
   Root().RejectUnknownKeys(allowed);
 }
 
 std::string Config::Dump() const {
+  YAML::Node copy = YAML::Clone(root_);
+  copy.remove("threads");
+  copy.remove("device");
   YAML::Emitter e;
-  e << root_;
+  e << copy;
   return std::string(e.c_str()) + "\n";
 }
 
@@ -291,14 +364,29 @@ std::string Num(double v) {
 }
 }  // namespace
 
-void CheckGt(const std::string& source, const std::string& key, double value, double bound) {
-  if (!(value > bound)) throw InputError(source, key, "must be > " + Num(bound) + ", got " + Num(value));
+void CheckGt(const std::string& source,
+             const std::string& key,
+             double value,
+             double bound) {
+  if (!(value > bound))
+    throw InputError(
+        source, key, "must be > " + Num(bound) + ", got " + Num(value));
 }
-void CheckGe(const std::string& source, const std::string& key, double value, double bound) {
-  if (!(value >= bound)) throw InputError(source, key, "must be >= " + Num(bound) + ", got " + Num(value));
+void CheckGe(const std::string& source,
+             const std::string& key,
+             double value,
+             double bound) {
+  if (!(value >= bound))
+    throw InputError(
+        source, key, "must be >= " + Num(bound) + ", got " + Num(value));
 }
-void CheckLe(const std::string& source, const std::string& key, double value, double bound) {
-  if (!(value <= bound)) throw InputError(source, key, "must be <= " + Num(bound) + ", got " + Num(value));
+void CheckLe(const std::string& source,
+             const std::string& key,
+             double value,
+             double bound) {
+  if (!(value <= bound))
+    throw InputError(
+        source, key, "must be <= " + Num(bound) + ", got " + Num(value));
 }
 void CheckOneOf(const std::string& source,
                 const std::string& key,
@@ -307,19 +395,32 @@ void CheckOneOf(const std::string& source,
   if (std::find(allowed.begin(), allowed.end(), value) != allowed.end()) return;
   std::string list;
   for (const auto& a : allowed) list += (list.empty() ? "" : " | ") + a;
-  throw InputError(source, key, "must be one of " + list + ", got '" + value + "'");
+  throw InputError(
+      source, key, "must be one of " + list + ", got '" + value + "'");
 }
 
-void CheckGt(const ConfigNode& n, const std::string& key, double value, double bound) {
+void CheckGt(const ConfigNode& n,
+             const std::string& key,
+             double value,
+             double bound) {
   CheckGt(n.SourceOf(key), n.KeyPath(key), value, bound);
 }
-void CheckGe(const ConfigNode& n, const std::string& key, double value, double bound) {
+void CheckGe(const ConfigNode& n,
+             const std::string& key,
+             double value,
+             double bound) {
   CheckGe(n.SourceOf(key), n.KeyPath(key), value, bound);
 }
-void CheckLe(const ConfigNode& n, const std::string& key, double value, double bound) {
+void CheckLe(const ConfigNode& n,
+             const std::string& key,
+             double value,
+             double bound) {
   CheckLe(n.SourceOf(key), n.KeyPath(key), value, bound);
 }
-void CheckOneOf(const ConfigNode& n, const std::string& key, const std::string& value, const std::vector<std::string>& allowed) {
+void CheckOneOf(const ConfigNode& n,
+                const std::string& key,
+                const std::string& value,
+                const std::vector<std::string>& allowed) {
   CheckOneOf(n.SourceOf(key), n.KeyPath(key), value, allowed);
 }
 

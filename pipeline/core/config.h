@@ -8,14 +8,14 @@
 // their errors name the flag instead of a line:
 //   --set clusters.k=0: clusters.k: must be > 1, got 0
 
-#include <yaml-cpp/yaml.h>
-
 #include <cstdint>
 #include <initializer_list>
 #include <map>
 #include <memory>
 #include <string>
 #include <vector>
+
+#include <yaml-cpp/yaml.h>
 
 namespace comand {
 
@@ -58,7 +58,8 @@ class ConfigNode {
   const YAML::Node& yaml() const { return node_; }
 
   // An empty node for options built in code; `source` names them in errors.
-  static ConfigNode Detached(const std::string& source, const std::string& path = "");
+  static ConfigNode Detached(const std::string& source,
+                             const std::string& path = "");
 
  private:
   YAML::Node node_;
@@ -80,7 +81,8 @@ class Config {
   // InputError on YAML syntax errors (with the line), on a malformed --set,
   // and on bad top-level values. Section contents are validated by the
   // stages' option readers.
-  static Config Load(const std::string& path, const std::vector<std::string>& sets = {});
+  static Config Load(const std::string& path,
+                     const std::vector<std::string>& sets = {});
   // Parses YAML text (tests); `source` is used as the file name.
   static Config FromString(const std::string& source,
                            const std::string& yaml,
@@ -96,7 +98,9 @@ class Config {
   // Throws naming the first top-level key that is neither a global key nor
   // one of `sections`.
   void RejectUnknownSections(const std::vector<std::string>& sections) const;
-  // The merged config as YAML text (written into run outputs).
+  // The merged config as YAML text (written into run outputs), without the
+  // top-level `threads` and `device`: they do not change what the stages
+  // without libtorch compute, whose outputs must not depend on them.
   std::string Dump() const;
 
  private:
@@ -113,18 +117,36 @@ class Config {
 // InputError("<file>:<line of key>", "<section>.<key>", "must be > 1, got 0").
 // Option structs take the node they were read from in Check(); options built
 // in code pass ConfigNode::Detached("<what>").
-void CheckGt(const ConfigNode& node, const std::string& key, double value, double bound);
-void CheckGe(const ConfigNode& node, const std::string& key, double value, double bound);
-void CheckLe(const ConfigNode& node, const std::string& key, double value, double bound);
+void CheckGt(const ConfigNode& node,
+             const std::string& key,
+             double value,
+             double bound);
+void CheckGe(const ConfigNode& node,
+             const std::string& key,
+             double value,
+             double bound);
+void CheckLe(const ConfigNode& node,
+             const std::string& key,
+             double value,
+             double bound);
 void CheckOneOf(const ConfigNode& node,
                 const std::string& key,
                 const std::string& value,
                 const std::vector<std::string>& allowed);
 
 // The same with an explicit source and full key.
-void CheckGt(const std::string& source, const std::string& key, double value, double bound);
-void CheckGe(const std::string& source, const std::string& key, double value, double bound);
-void CheckLe(const std::string& source, const std::string& key, double value, double bound);
+void CheckGt(const std::string& source,
+             const std::string& key,
+             double value,
+             double bound);
+void CheckGe(const std::string& source,
+             const std::string& key,
+             double value,
+             double bound);
+void CheckLe(const std::string& source,
+             const std::string& key,
+             double value,
+             double bound);
 void CheckOneOf(const std::string& source,
                 const std::string& key,
                 const std::string& value,

@@ -9,8 +9,8 @@ namespace comand {
 
 // A problem with user input. what() reads "<source>: <field>: <problem>"
 // (the field part is omitted when empty), e.g.
-// "out/clips.h5: /clips/000123/joint_vecs: expected shape [T, 263], got [4, 5]".
-// `source` is a file path, optionally with ":LINE".
+// "out/clips.h5: /clips/000123/joint_vecs: expected shape [T, 263], got [4,
+// 5]". `source` is a file path, optionally with ":LINE".
 class InputError : public std::runtime_error {
  public:
   InputError(const std::string& source,

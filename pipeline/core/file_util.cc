@@ -1,15 +1,15 @@
 #include "pipeline/core/file_util.h"
 
-#include <fcntl.h>
-#include <unistd.h>
-#include <zlib.h>
-
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <regex>
+
+#include <fcntl.h>
+#include <unistd.h>
+#include <zlib.h>
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/sha256.h"
@@ -20,17 +20,21 @@ namespace fs = std::filesystem;
 namespace {
 
 bool EndsWith(const std::string& s, const std::string& suffix) {
-  return s.size() >= suffix.size() && s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
 }
 
 std::string ReadGzip(const std::string& path) {
   gzFile file = gzopen(path.c_str(), "rb");
-  if (file == nullptr) throw InputError(path, "", std::string("cannot open: ") + std::strerror(errno));
+  if (file == nullptr)
+    throw InputError(
+        path, "", std::string("cannot open: ") + std::strerror(errno));
   gzbuffer(file, 1 << 17);
   std::string out;
   std::vector<char> chunk(1 << 17);
   while (true) {
-    const int n = gzread(file, chunk.data(), static_cast<unsigned>(chunk.size()));
+    const int n =
+        gzread(file, chunk.data(), static_cast<unsigned>(chunk.size()));
     if (n < 0) {
       int code = 0;
       const std::string message = gzerror(file, &code);
@@ -40,7 +44,8 @@ std::string ReadGzip(const std::string& path) {
     if (n == 0) break;
     out.append(chunk.data(), n);
   }
-  // gzread returns 0 at a truncated end too; gzclose_r reports it as Z_BUF_ERROR.
+  // gzread returns 0 at a truncated end too; gzclose_r reports it as
+  // Z_BUF_ERROR.
   const int rc = gzclose(file);
   if (rc == Z_BUF_ERROR) throw InputError(path, "", "truncated gzip stream");
   if (rc != Z_OK) throw InputError(path, "", "corrupt gzip stream");
@@ -56,8 +61,11 @@ std::string TempPathFor(const std::string& path) {
 std::string ReadFile(const std::string& path) {
   if (EndsWith(path, ".gz")) return ReadGzip(path);
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", std::string("cannot open: ") + std::strerror(errno));
-  std::string out((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  if (!in)
+    throw InputError(
+        path, "", std::string("cannot open: ") + std::strerror(errno));
+  std::string out((std::istreambuf_iterator<char>(in)),
+                  std::istreambuf_iterator<char>());
   if (in.bad()) throw InputError(path, "", "read error");
   return out;
 }
@@ -71,21 +79,27 @@ void CommitFile(const std::string& from, const std::string& to) {
   if (std::rename(from.c_str(), to.c_str()) != 0) {
     const std::string reason = std::strerror(errno);
     std::remove(from.c_str());
-    throw InputError(to, "", "cannot rename " + from + " into place: " + reason);
+    throw InputError(
+        to, "", "cannot rename " + from + " into place: " + reason);
   }
 }
 
 void WriteFileAtomic(const std::string& path, const std::string& bytes) {
   const std::string tmp = TempPathFor(path);
   FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (f == nullptr) throw InputError(path, "", std::string("cannot create: ") + std::strerror(errno));
+  if (f == nullptr)
+    throw InputError(
+        path, "", std::string("cannot create: ") + std::strerror(errno));
   const size_t written = std::fwrite(bytes.data(), 1, bytes.size(), f);
   const bool flushed = std::fflush(f) == 0 && ::fsync(fileno(f)) == 0;
   const int saved_errno = errno;
   const bool closed = std::fclose(f) == 0;
   if (written != bytes.size() || !flushed || !closed) {
     std::remove(tmp.c_str());
-    throw InputError(path, "", std::string("write failed: ") + std::strerror(saved_errno ? saved_errno : EIO));
+    throw InputError(path,
+                     "",
+                     std::string("write failed: ") +
+                         std::strerror(saved_errno ? saved_errno : EIO));
   }
   CommitFile(tmp, path);
 }
@@ -112,7 +126,9 @@ std::string Sha256Hex(const std::string& bytes) {
 
 std::string Sha256File(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", std::string("cannot open: ") + std::strerror(errno));
+  if (!in)
+    throw InputError(
+        path, "", std::string("cannot open: ") + std::strerror(errno));
   Sha256 h;
   std::vector<char> chunk(1 << 20);
   while (in) {

@@ -1,11 +1,11 @@
 #include "pipeline/core/hdf5_io.h"
 
-#include <glog/logging.h>
-#include <hdf5.h>
-
 #include <cstdio>
 #include <cstring>
 #include <numeric>
+
+#include <glog/logging.h>
+#include <hdf5.h>
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/file_util.h"
@@ -42,7 +42,8 @@ class Handle {
 };
 
 int64_t Product(const std::vector<int64_t>& shape) {
-  return std::accumulate(shape.begin(), shape.end(), int64_t{1}, std::multiplies<int64_t>());
+  return std::accumulate(
+      shape.begin(), shape.end(), int64_t{1}, std::multiplies<int64_t>());
 }
 
 }  // namespace
@@ -60,8 +61,11 @@ Hdf5Writer::Hdf5Writer(const std::string& path) : impl_(new Impl), path_(path) {
   impl_->tmp = TempPathFor(path);
   Handle fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
   H5Pset_obj_track_times(fcpl.get(), false);
-  impl_->file = H5Fcreate(impl_->tmp.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT);
-  if (impl_->file < 0) throw InputError(path, "", "cannot create HDF5 file (unwritable folder or full disk?)");
+  impl_->file =
+      H5Fcreate(impl_->tmp.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT);
+  if (impl_->file < 0)
+    throw InputError(
+        path, "", "cannot create HDF5 file (unwritable folder or full disk?)");
 }
 
 Hdf5Writer::~Hdf5Writer() {
@@ -75,10 +79,14 @@ void Hdf5Writer::CreateGroup(const std::string& name) {
   if (H5Lexists(impl_->file, name.c_str(), H5P_DEFAULT) > 0) return;
   // Parents first, each with time tracking off (the 1.10 C++ API cannot).
   const size_t slash = name.find_last_of('/');
-  if (slash != std::string::npos && slash > 0) CreateGroup(name.substr(0, slash));
+  if (slash != std::string::npos && slash > 0)
+    CreateGroup(name.substr(0, slash));
   Handle gcpl(H5Pcreate(H5P_GROUP_CREATE), H5Pclose);
   H5Pset_obj_track_times(gcpl.get(), false);
-  Handle group(H5Gcreate2(impl_->file, name.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT), H5Gclose);
+  Handle group(
+      H5Gcreate2(
+          impl_->file, name.c_str(), H5P_DEFAULT, gcpl.get(), H5P_DEFAULT),
+      H5Gclose);
   if (!group.ok()) throw InputError(path_, name, "cannot create group");
 }
 
@@ -92,26 +100,41 @@ void WriteRaw(hid_t file,
               hid_t file_type,
               const void* data) {
   std::vector<hsize_t> dims(shape.begin(), shape.end());
-  Handle space(dims.empty() ? H5Screate(H5S_SCALAR) : H5Screate_simple(static_cast<int>(dims.size()), dims.data(), nullptr),
+  Handle space(dims.empty()
+                   ? H5Screate(H5S_SCALAR)
+                   : H5Screate_simple(
+                         static_cast<int>(dims.size()), dims.data(), nullptr),
                H5Sclose);
   Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
   H5Pset_obj_track_times(dcpl.get(), false);
-  Handle dset(H5Dcreate2(file, name.c_str(), file_type, space.get(), H5P_DEFAULT, dcpl.get(), H5P_DEFAULT),
+  Handle dset(H5Dcreate2(file,
+                         name.c_str(),
+                         file_type,
+                         space.get(),
+                         H5P_DEFAULT,
+                         dcpl.get(),
+                         H5P_DEFAULT),
               H5Dclose);
-  if (!dset.ok()) throw InputError(path, name, "cannot create dataset (exists already, or disk full?)");
-  if (Product(shape) > 0 && H5Dwrite(dset.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
+  if (!dset.ok())
+    throw InputError(
+        path, name, "cannot create dataset (exists already, or disk full?)");
+  if (Product(shape) > 0 &&
+      H5Dwrite(dset.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
     throw InputError(path, name, "write failed (disk full?)");
   }
 }
 
 }  // namespace
 
-#define COMAND_H5_WRITE(Name, CType, MemType, FileType)                                          \
-  void Hdf5Writer::Name(const std::string& name, const std::vector<int64_t>& shape, const CType* data) { \
-    CHECK(!impl_->committed);                                                                    \
-    const size_t slash = name.find_last_of('/');                                                 \
-    if (slash != std::string::npos && slash > 0) CreateGroup(name.substr(0, slash));             \
-    WriteRaw(impl_->file, path_, name, shape, MemType, FileType, data);                          \
+#define COMAND_H5_WRITE(Name, CType, MemType, FileType)                 \
+  void Hdf5Writer::Name(const std::string& name,                        \
+                        const std::vector<int64_t>& shape,              \
+                        const CType* data) {                            \
+    CHECK(!impl_->committed);                                           \
+    const size_t slash = name.find_last_of('/');                        \
+    if (slash != std::string::npos && slash > 0)                        \
+      CreateGroup(name.substr(0, slash));                               \
+    WriteRaw(impl_->file, path_, name, shape, MemType, FileType, data); \
   }
 COMAND_H5_WRITE(WriteF32, float, H5T_NATIVE_FLOAT, H5T_IEEE_F32LE)
 COMAND_H5_WRITE(WriteF64, double, H5T_NATIVE_DOUBLE, H5T_IEEE_F64LE)
@@ -126,42 +149,64 @@ void Hdf5Writer::WriteMatrix(const std::string& name, const RowMatrixXf& m) {
 void Hdf5Writer::WriteMatrix(const std::string& name, const RowMatrixXd& m) {
   WriteF64(name, {m.rows(), m.cols()}, m.data());
 }
-void Hdf5Writer::WriteVector(const std::string& name, const std::vector<int32_t>& v) {
+void Hdf5Writer::WriteVector(const std::string& name,
+                             const std::vector<int32_t>& v) {
   WriteI32(name, {static_cast<int64_t>(v.size())}, v.data());
 }
-void Hdf5Writer::WriteVector(const std::string& name, const std::vector<int64_t>& v) {
+void Hdf5Writer::WriteVector(const std::string& name,
+                             const std::vector<int64_t>& v) {
   WriteI64(name, {static_cast<int64_t>(v.size())}, v.data());
 }
-void Hdf5Writer::WriteVector(const std::string& name, const std::vector<float>& v) {
+void Hdf5Writer::WriteVector(const std::string& name,
+                             const std::vector<float>& v) {
   WriteF32(name, {static_cast<int64_t>(v.size())}, v.data());
 }
-void Hdf5Writer::WriteVector(const std::string& name, const std::vector<double>& v) {
+void Hdf5Writer::WriteVector(const std::string& name,
+                             const std::vector<double>& v) {
   WriteF64(name, {static_cast<int64_t>(v.size())}, v.data());
 }
 
-void Hdf5Writer::WriteStrings(const std::string& name, const std::vector<std::string>& values) {
+void Hdf5Writer::WriteStrings(const std::string& name,
+                              const std::vector<std::string>& values) {
   CHECK(!impl_->committed);
   const size_t slash = name.find_last_of('/');
-  if (slash != std::string::npos && slash > 0) CreateGroup(name.substr(0, slash));
+  if (slash != std::string::npos && slash > 0)
+    CreateGroup(name.substr(0, slash));
   Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
   H5Tset_size(type.get(), H5T_VARIABLE);
   H5Tset_cset(type.get(), H5T_CSET_UTF8);
   std::vector<const char*> ptrs;
   ptrs.reserve(values.size());
   for (const auto& v : values) ptrs.push_back(v.c_str());
-  WriteRaw(impl_->file, path_, name, {static_cast<int64_t>(values.size())}, type.get(), type.get(), ptrs.data());
+  WriteRaw(impl_->file,
+           path_,
+           name,
+           {static_cast<int64_t>(values.size())},
+           type.get(),
+           type.get(),
+           ptrs.data());
 }
 
-void Hdf5Writer::SetAttribute(const std::string& object, const std::string& key, const std::string& value) {
+void Hdf5Writer::SetAttribute(const std::string& object,
+                              const std::string& key,
+                              const std::string& value) {
   CHECK(!impl_->committed);
   Handle type(H5Tcopy(H5T_C_S1), H5Tclose);
   H5Tset_size(type.get(), H5T_VARIABLE);
   H5Tset_cset(type.get(), H5T_CSET_UTF8);
   Handle space(H5Screate(H5S_SCALAR), H5Sclose);
   Handle obj(H5Oopen(impl_->file, object.c_str(), H5P_DEFAULT), H5Oclose);
-  if (!obj.ok()) throw InputError(path_, object, "no such object for attribute '" + key + "'");
+  if (!obj.ok())
+    throw InputError(
+        path_, object, "no such object for attribute '" + key + "'");
   if (H5Aexists(obj.get(), key.c_str()) > 0) H5Adelete(obj.get(), key.c_str());
-  Handle attr(H5Acreate2(obj.get(), key.c_str(), type.get(), space.get(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+  Handle attr(H5Acreate2(obj.get(),
+                         key.c_str(),
+                         type.get(),
+                         space.get(),
+                         H5P_DEFAULT,
+                         H5P_DEFAULT),
+              H5Aclose);
   const char* ptr = value.c_str();
   if (!attr.ok() || H5Awrite(attr.get(), type.get(), &ptr) < 0) {
     throw InputError(path_, object, "cannot write attribute '" + key + "'");
@@ -190,7 +235,8 @@ struct Hdf5Reader::Impl {
 
 Hdf5Reader::Hdf5Reader(const std::string& path) : impl_(new Impl), path_(path) {
   SilenceHdf5();
-  if (H5Fis_hdf5(path.c_str()) <= 0) throw InputError(path, "", "not a readable HDF5 file");
+  if (H5Fis_hdf5(path.c_str()) <= 0)
+    throw InputError(path, "", "not a readable HDF5 file");
   impl_->file = H5Fopen(path.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
   if (impl_->file < 0) throw InputError(path, "", "cannot open HDF5 file");
 }
@@ -205,7 +251,9 @@ bool Hdf5Reader::Has(const std::string& name) const {
   while (true) {
     pos = name.find('/', pos + 1);
     const std::string prefix = name.substr(0, pos);
-    if (!prefix.empty() && prefix != "/" && H5Lexists(impl_->file, prefix.c_str(), H5P_DEFAULT) <= 0) return false;
+    if (!prefix.empty() && prefix != "/" &&
+        H5Lexists(impl_->file, prefix.c_str(), H5P_DEFAULT) <= 0)
+      return false;
     if (pos == std::string::npos) return true;
   }
 }
@@ -222,7 +270,10 @@ struct OpenDataset {
   }
 };
 
-void Open(const Hdf5Reader& r, hid_t file, const std::string& name, OpenDataset* d) {
+void Open(const Hdf5Reader& r,
+          hid_t file,
+          const std::string& name,
+          OpenDataset* d) {
   if (!r.Has(name)) throw InputError(r.path(), name, "dataset is missing");
   d->dset = H5Dopen2(file, name.c_str(), H5P_DEFAULT);
   if (d->dset < 0) throw InputError(r.path(), name, "not a dataset");
@@ -247,13 +298,19 @@ std::vector<T> ReadTyped(const Hdf5Reader& r,
   const H5T_class_t cls = H5Tget_class(d.type);
   if (cls != want_class) {
     const char* want = want_class == H5T_FLOAT ? "float" : "integer";
-    const char* got = cls == H5T_FLOAT ? "float" : cls == H5T_INTEGER ? "integer" : cls == H5T_STRING ? "string" : "other";
-    throw InputError(r.path(), name, std::string("expected ") + want + " data, got " + got);
+    const char* got = cls == H5T_FLOAT     ? "float"
+                      : cls == H5T_INTEGER ? "integer"
+                      : cls == H5T_STRING  ? "string"
+                                           : "other";
+    throw InputError(
+        r.path(), name, std::string("expected ") + want + " data, got " + got);
   }
   CheckShape(r.path(), name, d.shape, expected);
   if (shape) *shape = d.shape;
   std::vector<T> out(Product(d.shape));
-  if (!out.empty() && H5Dread(d.dset, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) < 0) {
+  if (!out.empty() &&
+      H5Dread(d.dset, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) <
+          0) {
     throw InputError(r.path(), name, "read failed (corrupt file?)");
   }
   return out;
@@ -268,11 +325,13 @@ std::vector<int64_t> Hdf5Reader::Shape(const std::string& name) const {
 }
 
 std::vector<std::string> Hdf5Reader::List(const std::string& group) const {
-  if (group != "/" && !Has(group)) throw InputError(path_, group, "group is missing");
+  if (group != "/" && !Has(group))
+    throw InputError(path_, group, "group is missing");
   Handle g(H5Gopen2(impl_->file, group.c_str(), H5P_DEFAULT), H5Gclose);
   if (!g.ok()) throw InputError(path_, group, "not a group");
   std::vector<std::string> names;
-  auto callback = [](hid_t, const char* name, const H5L_info_t*, void* out) -> herr_t {
+  auto callback =
+      [](hid_t, const char* name, const H5L_info_t*, void* out) -> herr_t {
     static_cast<std::vector<std::string>*>(out)->push_back(name);
     return 0;
   };
@@ -280,35 +339,53 @@ std::vector<std::string> Hdf5Reader::List(const std::string& group) const {
   return names;
 }
 
-std::vector<float> Hdf5Reader::ReadF32(const std::string& n, const std::vector<int64_t>& e, std::vector<int64_t>* s) const {
-  return ReadTyped<float>(*this, impl_->file, n, H5T_FLOAT, H5T_NATIVE_FLOAT, e, s);
+std::vector<float> Hdf5Reader::ReadF32(const std::string& n,
+                                       const std::vector<int64_t>& e,
+                                       std::vector<int64_t>* s) const {
+  return ReadTyped<float>(
+      *this, impl_->file, n, H5T_FLOAT, H5T_NATIVE_FLOAT, e, s);
 }
-std::vector<double> Hdf5Reader::ReadF64(const std::string& n, const std::vector<int64_t>& e, std::vector<int64_t>* s) const {
-  return ReadTyped<double>(*this, impl_->file, n, H5T_FLOAT, H5T_NATIVE_DOUBLE, e, s);
+std::vector<double> Hdf5Reader::ReadF64(const std::string& n,
+                                        const std::vector<int64_t>& e,
+                                        std::vector<int64_t>* s) const {
+  return ReadTyped<double>(
+      *this, impl_->file, n, H5T_FLOAT, H5T_NATIVE_DOUBLE, e, s);
 }
-std::vector<int32_t> Hdf5Reader::ReadI32(const std::string& n, const std::vector<int64_t>& e, std::vector<int64_t>* s) const {
-  return ReadTyped<int32_t>(*this, impl_->file, n, H5T_INTEGER, H5T_NATIVE_INT32, e, s);
+std::vector<int32_t> Hdf5Reader::ReadI32(const std::string& n,
+                                         const std::vector<int64_t>& e,
+                                         std::vector<int64_t>* s) const {
+  return ReadTyped<int32_t>(
+      *this, impl_->file, n, H5T_INTEGER, H5T_NATIVE_INT32, e, s);
 }
-std::vector<int64_t> Hdf5Reader::ReadI64(const std::string& n, const std::vector<int64_t>& e, std::vector<int64_t>* s) const {
-  return ReadTyped<int64_t>(*this, impl_->file, n, H5T_INTEGER, H5T_NATIVE_INT64, e, s);
+std::vector<int64_t> Hdf5Reader::ReadI64(const std::string& n,
+                                         const std::vector<int64_t>& e,
+                                         std::vector<int64_t>* s) const {
+  return ReadTyped<int64_t>(
+      *this, impl_->file, n, H5T_INTEGER, H5T_NATIVE_INT64, e, s);
 }
-std::vector<uint8_t> Hdf5Reader::ReadU8(const std::string& n, const std::vector<int64_t>& e, std::vector<int64_t>* s) const {
-  return ReadTyped<uint8_t>(*this, impl_->file, n, H5T_INTEGER, H5T_NATIVE_UINT8, e, s);
+std::vector<uint8_t> Hdf5Reader::ReadU8(const std::string& n,
+                                        const std::vector<int64_t>& e,
+                                        std::vector<int64_t>* s) const {
+  return ReadTyped<uint8_t>(
+      *this, impl_->file, n, H5T_INTEGER, H5T_NATIVE_UINT8, e, s);
 }
 
-RowMatrixXf Hdf5Reader::ReadMatrixF32(const std::string& name, int64_t cols) const {
+RowMatrixXf Hdf5Reader::ReadMatrixF32(const std::string& name,
+                                      int64_t cols) const {
   std::vector<int64_t> shape;
   std::vector<float> v = ReadF32(name, {-1, cols < 0 ? -1 : cols}, &shape);
   return Eigen::Map<RowMatrixXf>(v.data(), shape[0], shape[1]);
 }
 
-RowMatrixXd Hdf5Reader::ReadMatrixF64(const std::string& name, int64_t cols) const {
+RowMatrixXd Hdf5Reader::ReadMatrixF64(const std::string& name,
+                                      int64_t cols) const {
   std::vector<int64_t> shape;
   std::vector<double> v = ReadF64(name, {-1, cols < 0 ? -1 : cols}, &shape);
   return Eigen::Map<RowMatrixXd>(v.data(), shape[0], shape[1]);
 }
 
-std::vector<std::string> Hdf5Reader::ReadStrings(const std::string& name) const {
+std::vector<std::string> Hdf5Reader::ReadStrings(
+    const std::string& name) const {
   OpenDataset d;
   Open(*this, impl_->file, name, &d);
   if (H5Tget_class(d.type) != H5T_STRING || !H5Tis_variable_str(d.type)) {
@@ -319,32 +396,44 @@ std::vector<std::string> Hdf5Reader::ReadStrings(const std::string& name) const 
   Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
   H5Tset_size(mem.get(), H5T_VARIABLE);
   H5Tset_cset(mem.get(), H5Tget_cset(d.type));
-  if (!ptrs.empty() && H5Dread(d.dset, mem.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()) < 0) {
+  if (!ptrs.empty() &&
+      H5Dread(d.dset, mem.get(), H5S_ALL, H5S_ALL, H5P_DEFAULT, ptrs.data()) <
+          0) {
     throw InputError(path_, name, "read failed");
   }
   std::vector<std::string> out;
   out.reserve(ptrs.size());
   for (char* p : ptrs) out.emplace_back(p ? p : "");
-  if (!ptrs.empty()) H5Dvlen_reclaim(mem.get(), d.space, H5P_DEFAULT, ptrs.data());
+  if (!ptrs.empty())
+    H5Dvlen_reclaim(mem.get(), d.space, H5P_DEFAULT, ptrs.data());
   return out;
 }
 
-bool Hdf5Reader::HasAttribute(const std::string& object, const std::string& key) const {
+bool Hdf5Reader::HasAttribute(const std::string& object,
+                              const std::string& key) const {
   if (object != "/" && !Has(object)) return false;
-  return H5Aexists_by_name(impl_->file, object.c_str(), key.c_str(), H5P_DEFAULT) > 0;
+  return H5Aexists_by_name(
+             impl_->file, object.c_str(), key.c_str(), H5P_DEFAULT) > 0;
 }
 
-std::string Hdf5Reader::ReadAttribute(const std::string& object, const std::string& key) const {
-  if (!HasAttribute(object, key)) throw InputError(path_, object, "attribute '" + key + "' is missing");
-  Handle attr(H5Aopen_by_name(impl_->file, object.c_str(), key.c_str(), H5P_DEFAULT, H5P_DEFAULT), H5Aclose);
+std::string Hdf5Reader::ReadAttribute(const std::string& object,
+                                      const std::string& key) const {
+  if (!HasAttribute(object, key))
+    throw InputError(path_, object, "attribute '" + key + "' is missing");
+  Handle attr(
+      H5Aopen_by_name(
+          impl_->file, object.c_str(), key.c_str(), H5P_DEFAULT, H5P_DEFAULT),
+      H5Aclose);
   Handle type(H5Aget_type(attr.get()), H5Tclose);
-  if (H5Tget_class(type.get()) != H5T_STRING) throw InputError(path_, object, "attribute '" + key + "' is not a string");
+  if (H5Tget_class(type.get()) != H5T_STRING)
+    throw InputError(path_, object, "attribute '" + key + "' is not a string");
   if (H5Tis_variable_str(type.get())) {
     char* p = nullptr;
     Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
     H5Tset_size(mem.get(), H5T_VARIABLE);
     H5Tset_cset(mem.get(), H5Tget_cset(type.get()));
-    if (H5Aread(attr.get(), mem.get(), &p) < 0) throw InputError(path_, object, "cannot read attribute '" + key + "'");
+    if (H5Aread(attr.get(), mem.get(), &p) < 0)
+      throw InputError(path_, object, "cannot read attribute '" + key + "'");
     std::string out = p ? p : "";
     H5free_memory(p);
     return out;

@@ -30,11 +30,21 @@ class Hdf5Writer {
 
   void CreateGroup(const std::string& name);
   // Datasets of any rank; `shape` product must equal the data size.
-  void WriteF32(const std::string& name, const std::vector<int64_t>& shape, const float* data);
-  void WriteF64(const std::string& name, const std::vector<int64_t>& shape, const double* data);
-  void WriteI32(const std::string& name, const std::vector<int64_t>& shape, const int32_t* data);
-  void WriteI64(const std::string& name, const std::vector<int64_t>& shape, const int64_t* data);
-  void WriteU8(const std::string& name, const std::vector<int64_t>& shape, const uint8_t* data);
+  void WriteF32(const std::string& name,
+                const std::vector<int64_t>& shape,
+                const float* data);
+  void WriteF64(const std::string& name,
+                const std::vector<int64_t>& shape,
+                const double* data);
+  void WriteI32(const std::string& name,
+                const std::vector<int64_t>& shape,
+                const int32_t* data);
+  void WriteI64(const std::string& name,
+                const std::vector<int64_t>& shape,
+                const int64_t* data);
+  void WriteU8(const std::string& name,
+               const std::vector<int64_t>& shape,
+               const uint8_t* data);
   // Convenience for [N, D] row-major matrices and 1-D vectors.
   void WriteMatrix(const std::string& name, const RowMatrixXf& m);
   void WriteMatrix(const std::string& name, const RowMatrixXd& m);
@@ -43,9 +53,12 @@ class Hdf5Writer {
   void WriteVector(const std::string& name, const std::vector<float>& v);
   void WriteVector(const std::string& name, const std::vector<double>& v);
   // A 1-D dataset of variable-length UTF-8 strings.
-  void WriteStrings(const std::string& name, const std::vector<std::string>& values);
+  void WriteStrings(const std::string& name,
+                    const std::vector<std::string>& values);
   // A string attribute on an existing group or dataset ("/" is the root).
-  void SetAttribute(const std::string& object, const std::string& key, const std::string& value);
+  void SetAttribute(const std::string& object,
+                    const std::string& key,
+                    const std::string& value);
 
   // Flushes, closes and renames the file into place. Further calls CHECK-fail.
   void Commit();
@@ -90,11 +103,14 @@ class Hdf5Reader {
                               const std::vector<int64_t>& expected_shape = {},
                               std::vector<int64_t>* shape = nullptr) const;
   // [N, expected_cols] matrix (expected_cols < 0: any width; rank must be 2).
-  RowMatrixXf ReadMatrixF32(const std::string& name, int64_t expected_cols) const;
-  RowMatrixXd ReadMatrixF64(const std::string& name, int64_t expected_cols) const;
+  RowMatrixXf ReadMatrixF32(const std::string& name,
+                            int64_t expected_cols) const;
+  RowMatrixXd ReadMatrixF64(const std::string& name,
+                            int64_t expected_cols) const;
   std::vector<std::string> ReadStrings(const std::string& name) const;
   // Throws InputError if the attribute is missing.
-  std::string ReadAttribute(const std::string& object, const std::string& key) const;
+  std::string ReadAttribute(const std::string& object,
+                            const std::string& key) const;
   bool HasAttribute(const std::string& object, const std::string& key) const;
 
   const std::string& path() const { return path_; }

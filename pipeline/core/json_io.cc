@@ -14,7 +14,9 @@ Json ReadJson(const std::string& path) {
   }
 }
 
-void WriteJson(const std::string& path, const Json& value) { WriteFileAtomic(path, value.dump(2) + "\n"); }
+void WriteJson(const std::string& path, const Json& value) {
+  WriteFileAtomic(path, value.dump(2) + "\n");
+}
 
 std::string CanonicalJson(const Json& value) { return value.dump(); }
 

@@ -3,9 +3,9 @@
 // indent, keys in sorted order as nlohmann::json stores them), so equal
 // content gives equal bytes and equal hashes.
 
-#include <nlohmann/json.hpp>
-
 #include <string>
+
+#include <nlohmann/json.hpp>
 
 namespace comand {
 

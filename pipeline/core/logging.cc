@@ -1,11 +1,11 @@
 #include "pipeline/core/logging.h"
 
-#include <glog/logging.h>
-#include <unistd.h>
-
 #include <cmath>
 #include <cstdio>
 #include <sstream>
+
+#include <glog/logging.h>
+#include <unistd.h>
 
 namespace comand {
 namespace {
@@ -25,7 +25,8 @@ void InitLogging(const char* argv0, Verbosity verbosity) {
 
 void SetVerbosity(Verbosity verbosity) {
   g_verbosity = verbosity;
-  FLAGS_minloglevel = verbosity == Verbosity::kQuiet ? google::GLOG_WARNING : google::GLOG_INFO;
+  FLAGS_minloglevel =
+      verbosity == Verbosity::kQuiet ? google::GLOG_WARNING : google::GLOG_INFO;
   FLAGS_v = verbosity == Verbosity::kVerbose ? 2 : 0;
 }
 
@@ -39,7 +40,8 @@ std::string FormatDuration(double s) {
   } else if (s < 3600) {
     std::snprintf(buf, sizeof(buf), "%d min %02d s", int(s) / 60, int(s) % 60);
   } else {
-    std::snprintf(buf, sizeof(buf), "%d h %02d min", int(s) / 3600, (int(s) % 3600) / 60);
+    std::snprintf(
+        buf, sizeof(buf), "%d h %02d min", int(s) / 3600, (int(s) % 3600) / 60);
   }
   return buf;
 }
@@ -57,7 +59,9 @@ Progress::~Progress() {
 }
 
 double Progress::ElapsedSeconds() const {
-  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start_).count();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() -
+                                       start_)
+      .count();
 }
 
 std::string Progress::Line() const {
@@ -68,7 +72,8 @@ std::string Progress::Line() const {
   char buf[32];
   std::snprintf(buf, sizeof(buf), "%.1f", rate);
   ss << buf << " items/s";
-  if (rate > 0 && total_ > done_) ss << ", " << FormatDuration((total_ - done_) / rate) << " left";
+  if (rate > 0 && total_ > done_)
+    ss << ", " << FormatDuration((total_ - done_) / rate) << " left";
   return ss.str();
 }
 
@@ -76,7 +81,8 @@ void Progress::Update(int64_t done) {
   done_ = done;
   if (g_verbosity == Verbosity::kQuiet) return;
   const auto now = std::chrono::steady_clock::now();
-  const double since = std::chrono::duration<double>(now - last_report_).count();
+  const double since =
+      std::chrono::duration<double>(now - last_report_).count();
   if (tty_) {
     if (since < 0.2 && done_ < total_) return;
     std::fprintf(stderr, "\r\033[K%s", Line().c_str());
@@ -95,8 +101,10 @@ void Progress::Finish(const std::string& extra) {
   if (drawn_) std::fprintf(stderr, "\r\033[K");
   const double elapsed = ElapsedSeconds();
   char rate[32];
-  std::snprintf(rate, sizeof(rate), "%.1f", elapsed > 0 ? done_ / elapsed : 0.0);
-  LOG(INFO) << what_ << ": " << done_ << " items in " << FormatDuration(elapsed) << " (" << rate << "/s)" << extra;
+  std::snprintf(
+      rate, sizeof(rate), "%.1f", elapsed > 0 ? done_ / elapsed : 0.0);
+  LOG(INFO) << what_ << ": " << done_ << " items in " << FormatDuration(elapsed)
+            << " (" << rate << "/s)" << extra;
 }
 
 }  // namespace comand

@@ -1,11 +1,11 @@
 #include "pipeline/core/npy_io.h"
 
-#include <glog/logging.h>
-
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <sstream>
+
+#include <glog/logging.h>
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/file_util.h"
@@ -55,7 +55,9 @@ std::string Trim(const std::string& s) {
 }
 
 // Returns the text of the value that follows 'key': in the dict.
-std::string ValueOf(const std::string& source, const std::string& dict, const std::string& key) {
+std::string ValueOf(const std::string& source,
+                    const std::string& dict,
+                    const std::string& key) {
   const std::string quoted[] = {"'" + key + "'", "\"" + key + "\""};
   size_t pos = std::string::npos;
   for (const auto& q : quoted) {
@@ -65,40 +67,49 @@ std::string ValueOf(const std::string& source, const std::string& dict, const st
       break;
     }
   }
-  if (pos == std::string::npos) throw InputError(source, "header", "missing key '" + key + "'");
+  if (pos == std::string::npos)
+    throw InputError(source, "header", "missing key '" + key + "'");
   pos = dict.find(':', pos);
-  if (pos == std::string::npos) throw InputError(source, "header", "malformed entry '" + key + "'");
+  if (pos == std::string::npos)
+    throw InputError(source, "header", "malformed entry '" + key + "'");
   ++pos;
   while (pos < dict.size() && dict[pos] == ' ') ++pos;
-  if (pos >= dict.size()) throw InputError(source, "header", "malformed entry '" + key + "'");
+  if (pos >= dict.size())
+    throw InputError(source, "header", "malformed entry '" + key + "'");
   size_t end = pos;
   if (dict[pos] == '(' || dict[pos] == '[') {
     const char close = dict[pos] == '(' ? ')' : ']';
     end = dict.find(close, pos);
-    if (end == std::string::npos) throw InputError(source, "header", "unterminated '" + key + "'");
+    if (end == std::string::npos)
+      throw InputError(source, "header", "unterminated '" + key + "'");
     return dict.substr(pos, end - pos + 1);
   }
   if (dict[pos] == '\'' || dict[pos] == '"') {
     end = dict.find(dict[pos], pos + 1);
-    if (end == std::string::npos) throw InputError(source, "header", "unterminated '" + key + "'");
+    if (end == std::string::npos)
+      throw InputError(source, "header", "unterminated '" + key + "'");
     return dict.substr(pos, end - pos + 1);
   }
   end = dict.find_first_of(",}", pos);
-  return Trim(dict.substr(pos, end == std::string::npos ? std::string::npos : end - pos));
+  return Trim(dict.substr(
+      pos, end == std::string::npos ? std::string::npos : end - pos));
 }
 
 Header ParseHeader(const std::string& source, const std::string& dict) {
   Header h;
   const std::string descr = ValueOf(source, dict, "descr");
   if (descr.empty() || (descr[0] != '\'' && descr[0] != '"')) {
-    throw InputError(source, "descr", "structured dtypes are not supported, got " + descr);
+    throw InputError(
+        source, "descr", "structured dtypes are not supported, got " + descr);
   }
   h.descr = descr.substr(1, descr.size() - 2);
   const std::string fortran = ValueOf(source, dict, "fortran_order");
   if (fortran == "True") {
     h.fortran_order = true;
   } else if (fortran != "False") {
-    throw InputError(source, "fortran_order", "expected True or False, got '" + fortran + "'");
+    throw InputError(source,
+                     "fortran_order",
+                     "expected True or False, got '" + fortran + "'");
   }
   const std::string shape = ValueOf(source, dict, "shape");
   if (shape.size() < 2 || shape.front() != '(') {
@@ -121,8 +132,11 @@ Header ParseHeader(const std::string& source, const std::string& dict) {
 }
 
 // Splits "<f4" into byte order and code, and resolves the dtype.
-DType ResolveDType(const std::string& source, const std::string& descr, bool* big_endian) {
-  if (descr.size() < 2) throw InputError(source, "descr", "bad dtype '" + descr + "'");
+DType ResolveDType(const std::string& source,
+                   const std::string& descr,
+                   bool* big_endian) {
+  if (descr.size() < 2)
+    throw InputError(source, "descr", "bad dtype '" + descr + "'");
   char order = descr[0];
   std::string code = descr.substr(1);
   if (order != '<' && order != '>' && order != '|' && order != '=') {
@@ -130,7 +144,9 @@ DType ResolveDType(const std::string& source, const std::string& descr, bool* bi
     code = descr;
   }
   if (code == "O" || code[0] == 'O') {
-    throw InputError(source, "descr", "object arrays are not supported (dtype '" + descr + "')");
+    throw InputError(source,
+                     "descr",
+                     "object arrays are not supported (dtype '" + descr + "')");
   }
   if (code == "?") code = "b1";
   for (const auto& info : kDTypes) {
@@ -185,12 +201,18 @@ std::vector<Out> ToFloating(const std::string& path,
     const double* p = a.Data<double>();
     for (size_t i = 0; i < out.size(); ++i) out[i] = static_cast<Out>(p[i]);
   } else {
-    throw InputError(path, "dtype", std::string("expected float32 or float64, got ") + DTypeName(a.dtype));
+    throw InputError(
+        path,
+        "dtype",
+        std::string("expected float32 or float64, got ") + DTypeName(a.dtype));
   }
   if (require_finite) {
     for (size_t i = 0; i < out.size(); ++i) {
       if (!std::isfinite(out[i])) {
-        throw InputError(path, "", "non-finite value (NaN or inf) at flat index " + std::to_string(i));
+        throw InputError(
+            path,
+            "",
+            "non-finite value (NaN or inf) at flat index " + std::to_string(i));
       }
     }
   }
@@ -217,16 +239,16 @@ int64_t NpyArray::NumElements() const {
   return n;
 }
 
-#define COMAND_NPY_ACCESSOR(T, D)                              \
-  template <>                                                  \
-  const T* NpyArray::Data<T>() const {                         \
-    CHECK(dtype == D) << "npy dtype is " << DTypeName(dtype);  \
-    return reinterpret_cast<const T*>(bytes.data());           \
-  }                                                            \
-  template <>                                                  \
-  T* NpyArray::MutableData<T>() {                              \
-    CHECK(dtype == D) << "npy dtype is " << DTypeName(dtype);  \
-    return reinterpret_cast<T*>(bytes.data());                 \
+#define COMAND_NPY_ACCESSOR(T, D)                             \
+  template <>                                                 \
+  const T* NpyArray::Data<T>() const {                        \
+    CHECK(dtype == D) << "npy dtype is " << DTypeName(dtype); \
+    return reinterpret_cast<const T*>(bytes.data());          \
+  }                                                           \
+  template <>                                                 \
+  T* NpyArray::MutableData<T>() {                             \
+    CHECK(dtype == D) << "npy dtype is " << DTypeName(dtype); \
+    return reinterpret_cast<T*>(bytes.data());                \
   }
 COMAND_NPY_ACCESSOR(float, DType::kFloat32)
 COMAND_NPY_ACCESSOR(double, DType::kFloat64)
@@ -238,12 +260,15 @@ COMAND_NPY_ACCESSOR(uint16_t, DType::kUInt16)
 COMAND_NPY_ACCESSOR(int8_t, DType::kInt8)
 #undef COMAND_NPY_ACCESSOR
 
-NpyArray MakeNpy(DType dtype, const std::vector<int64_t>& shape, const void* data) {
+NpyArray MakeNpy(DType dtype,
+                 const std::vector<int64_t>& shape,
+                 const void* data) {
   NpyArray a;
   a.dtype = dtype;
   a.shape = shape;
   a.bytes.assign(a.NumElements() * DTypeSize(dtype), 0);
-  if (data != nullptr && !a.bytes.empty()) std::memcpy(a.bytes.data(), data, a.bytes.size());
+  if (data != nullptr && !a.bytes.empty())
+    std::memcpy(a.bytes.data(), data, a.bytes.size());
   return a;
 }
 
@@ -255,17 +280,21 @@ NpyArray ParseNpy(const std::string& source, const std::string& file) {
   const int major = static_cast<uint8_t>(file[6]);
   size_t header_len = 0, header_start = 0;
   if (major == 1) {
-    header_len = static_cast<uint8_t>(file[8]) | (static_cast<uint8_t>(file[9]) << 8);
+    header_len =
+        static_cast<uint8_t>(file[8]) | (static_cast<uint8_t>(file[9]) << 8);
     header_start = 10;
   } else if (major == 2 || major == 3) {
     if (file.size() < 12) throw InputError(source, "", "truncated header");
     header_len = 0;
-    for (int i = 0; i < 4; ++i) header_len |= size_t(static_cast<uint8_t>(file[8 + i])) << (8 * i);
+    for (int i = 0; i < 4; ++i)
+      header_len |= size_t(static_cast<uint8_t>(file[8 + i])) << (8 * i);
     header_start = 12;
   } else {
-    throw InputError(source, "", "unsupported .npy format version " + std::to_string(major));
+    throw InputError(
+        source, "", "unsupported .npy format version " + std::to_string(major));
   }
-  if (header_start + header_len > file.size()) throw InputError(source, "", "truncated header");
+  if (header_start + header_len > file.size())
+    throw InputError(source, "", "truncated header");
   const Header h = ParseHeader(source, file.substr(header_start, header_len));
   bool big_endian = false;
   NpyArray a;
@@ -274,34 +303,44 @@ NpyArray ParseNpy(const std::string& source, const std::string& file) {
   const int elem = DTypeSize(a.dtype);
   int64_t n = 1;
   for (int64_t d : a.shape) {
-    if (d != 0 && n > (int64_t(1) << 40) / d) throw InputError(source, "shape", "array too large");
+    if (d != 0 && n > (int64_t(1) << 40) / d)
+      throw InputError(source, "shape", "array too large");
     n *= d;
   }
   const size_t data_start = header_start + header_len;
   const size_t need = static_cast<size_t>(n) * elem;
   const size_t have = file.size() - data_start;
   if (have < need) {
-    throw InputError(source, "", "truncated data: shape " + ShapeString(a.shape) + " " + DTypeName(a.dtype) +
-                                     " needs " + std::to_string(need) + " bytes, file has " +
-                                     std::to_string(have));
+    throw InputError(source,
+                     "",
+                     "truncated data: shape " + ShapeString(a.shape) + " " +
+                         DTypeName(a.dtype) + " needs " + std::to_string(need) +
+                         " bytes, file has " + std::to_string(have));
   }
   if (have > need) {
-    throw InputError(source, "", "trailing bytes: shape " + ShapeString(a.shape) + " needs " +
-                                     std::to_string(need) + " bytes, file has " + std::to_string(have));
+    throw InputError(source,
+                     "",
+                     "trailing bytes: shape " + ShapeString(a.shape) +
+                         " needs " + std::to_string(need) +
+                         " bytes, file has " + std::to_string(have));
   }
   a.bytes.assign(file.begin() + data_start, file.end());
   if (big_endian) SwapBytes(&a.bytes, elem);
-  if (h.fortran_order && a.shape.size() > 1) a.bytes = FortranToC(a.bytes, a.shape, elem);
+  if (h.fortran_order && a.shape.size() > 1)
+    a.bytes = FortranToC(a.bytes, a.shape, elem);
   if (a.dtype == DType::kBool) {
     for (uint8_t& b : a.bytes) b = b != 0;
   }
   return a;
 }
 
-NpyArray ReadNpy(const std::string& path) { return ParseNpy(path, ReadFile(path)); }
+NpyArray ReadNpy(const std::string& path) {
+  return ParseNpy(path, ReadFile(path));
+}
 
 std::string SerializeNpy(const NpyArray& a) {
-  CHECK_EQ(static_cast<int64_t>(a.bytes.size()), a.NumElements() * DTypeSize(a.dtype));
+  CHECK_EQ(static_cast<int64_t>(a.bytes.size()),
+           a.NumElements() * DTypeSize(a.dtype));
   const DTypeInfo& info = Info(a.dtype);
   std::string descr = std::string(info.size == 1 ? "|" : "<") + info.code;
   std::string shape = "(";
@@ -311,7 +350,8 @@ std::string SerializeNpy(const NpyArray& a) {
     if (i + 1 < a.shape.size()) shape += " ";
   }
   shape += ")";
-  std::string dict = "{'descr': '" + descr + "', 'fortran_order': False, 'shape': " + shape + ", }";
+  std::string dict = "{'descr': '" + descr +
+                     "', 'fortran_order': False, 'shape': " + shape + ", }";
   // numpy pads with spaces so that the data starts on a multiple of 64 bytes
   // and terminates the header with a newline.
   const size_t total = 10 + dict.size() + 1;
@@ -326,7 +366,9 @@ std::string SerializeNpy(const NpyArray& a) {
   return out;
 }
 
-void WriteNpy(const std::string& path, const NpyArray& array) { WriteFileAtomic(path, SerializeNpy(array)); }
+void WriteNpy(const std::string& path, const NpyArray& array) {
+  WriteFileAtomic(path, SerializeNpy(array));
+}
 
 void CheckShape(const std::string& source,
                 const std::string& field,
@@ -334,9 +376,13 @@ void CheckShape(const std::string& source,
                 const std::vector<int64_t>& expected) {
   if (expected.empty()) return;
   bool ok = shape.size() == expected.size();
-  for (size_t i = 0; ok && i < shape.size(); ++i) ok = expected[i] < 0 || expected[i] == shape[i];
+  for (size_t i = 0; ok && i < shape.size(); ++i)
+    ok = expected[i] < 0 || expected[i] == shape[i];
   if (!ok) {
-    throw InputError(source, field, "expected shape " + ShapeString(expected) + ", got " + ShapeString(shape));
+    throw InputError(source,
+                     field,
+                     "expected shape " + ShapeString(expected) + ", got " +
+                         ShapeString(shape));
   }
 }
 
@@ -369,27 +415,48 @@ std::vector<int64_t> ReadNpyAsInt64(const std::string& path,
   std::vector<int64_t> out(a.NumElements());
   for (size_t i = 0; i < out.size(); ++i) {
     switch (a.dtype) {
-      case DType::kInt32: out[i] = a.Data<int32_t>()[i]; break;
-      case DType::kInt64: out[i] = a.Data<int64_t>()[i]; break;
-      case DType::kInt16: out[i] = a.Data<int16_t>()[i]; break;
-      case DType::kUInt16: out[i] = a.Data<uint16_t>()[i]; break;
-      case DType::kInt8: out[i] = a.Data<int8_t>()[i]; break;
+      case DType::kInt32:
+        out[i] = a.Data<int32_t>()[i];
+        break;
+      case DType::kInt64:
+        out[i] = a.Data<int64_t>()[i];
+        break;
+      case DType::kInt16:
+        out[i] = a.Data<int16_t>()[i];
+        break;
+      case DType::kUInt16:
+        out[i] = a.Data<uint16_t>()[i];
+        break;
+      case DType::kInt8:
+        out[i] = a.Data<int8_t>()[i];
+        break;
       case DType::kUInt8:
-      case DType::kBool: out[i] = a.bytes[i]; break;
+      case DType::kBool:
+        out[i] = a.bytes[i];
+        break;
       default:
-        throw InputError(path, "dtype", std::string("expected an integer dtype, got ") + DTypeName(a.dtype));
+        throw InputError(path,
+                         "dtype",
+                         std::string("expected an integer dtype, got ") +
+                             DTypeName(a.dtype));
     }
   }
   return out;
 }
 
-void WriteNpyF32(const std::string& path, const std::vector<int64_t>& shape, const float* data) {
+void WriteNpyF32(const std::string& path,
+                 const std::vector<int64_t>& shape,
+                 const float* data) {
   WriteNpy(path, MakeNpy(DType::kFloat32, shape, data));
 }
-void WriteNpyF64(const std::string& path, const std::vector<int64_t>& shape, const double* data) {
+void WriteNpyF64(const std::string& path,
+                 const std::vector<int64_t>& shape,
+                 const double* data) {
   WriteNpy(path, MakeNpy(DType::kFloat64, shape, data));
 }
-void WriteNpyI64(const std::string& path, const std::vector<int64_t>& shape, const int64_t* data) {
+void WriteNpyI64(const std::string& path,
+                 const std::vector<int64_t>& shape,
+                 const int64_t* data) {
   WriteNpy(path, MakeNpy(DType::kInt64, shape, data));
 }
 

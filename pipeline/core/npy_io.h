@@ -14,7 +14,17 @@
 
 namespace comand {
 
-enum class DType { kFloat32, kFloat64, kInt32, kInt64, kUInt8, kBool, kInt16, kUInt16, kInt8 };
+enum class DType {
+  kFloat32,
+  kFloat64,
+  kInt32,
+  kInt64,
+  kUInt8,
+  kBool,
+  kInt16,
+  kUInt16,
+  kInt8
+};
 
 // numpy's name for a dtype ("float32", "int64", "bool", ...).
 const char* DTypeName(DType dtype);
@@ -39,7 +49,9 @@ struct NpyArray {
 
 // Makes an array of the given dtype and shape from `data` (copied), or
 // zero-filled when `data` is null.
-NpyArray MakeNpy(DType dtype, const std::vector<int64_t>& shape, const void* data = nullptr);
+NpyArray MakeNpy(DType dtype,
+                 const std::vector<int64_t>& shape,
+                 const void* data = nullptr);
 
 // Parses the bytes of a .npy file. `source` names the file in messages.
 NpyArray ParseNpy(const std::string& source, const std::string& file_bytes);
@@ -75,8 +87,14 @@ void CheckShape(const std::string& source,
                 const std::vector<int64_t>& expected);
 
 // Convenience writers for contiguous C-order data.
-void WriteNpyF32(const std::string& path, const std::vector<int64_t>& shape, const float* data);
-void WriteNpyF64(const std::string& path, const std::vector<int64_t>& shape, const double* data);
-void WriteNpyI64(const std::string& path, const std::vector<int64_t>& shape, const int64_t* data);
+void WriteNpyF32(const std::string& path,
+                 const std::vector<int64_t>& shape,
+                 const float* data);
+void WriteNpyF64(const std::string& path,
+                 const std::vector<int64_t>& shape,
+                 const double* data);
+void WriteNpyI64(const std::string& path,
+                 const std::vector<int64_t>& shape,
+                 const int64_t* data);
 
 }  // namespace comand

@@ -26,11 +26,16 @@ std::string Configure(int threads, const std::string& device) {
 int NumThreads() { return at::get_num_threads(); }
 bool CudaAvailable() { return torch::cuda::is_available(); }
 
-const TorchPluginApi kApi = {kTorchPluginAbiVersion, &LibtorchVersion, &Configure, &NumThreads, &CudaAvailable};
+const TorchPluginApi kApi = {kTorchPluginAbiVersion,
+                             &LibtorchVersion,
+                             &Configure,
+                             &NumThreads,
+                             &CudaAvailable};
 
 }  // namespace
 }  // namespace comand
 
-extern "C" __attribute__((visibility("default"))) const comand::TorchPluginApi* comand_torch_plugin_api() {
+extern "C" __attribute__((visibility("default"))) const comand::TorchPluginApi*
+comand_torch_plugin_api() {
   return &comand::kApi;
 }

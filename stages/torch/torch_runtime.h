@@ -2,9 +2,9 @@
 // libtorch process settings shared by every torch stage: thread count and
 // device selection from the config's top-level `threads` and `device`.
 
-#include <torch/types.h>
-
 #include <string>
+
+#include <torch/types.h>
 
 namespace comand::torch_stages {
 

@@ -1,8 +1,8 @@
 #include "pipeline/core/config.h"
 
-#include <gtest/gtest.h>
-
 #include <fstream>
+
+#include <gtest/gtest.h>
 
 #include "pipeline/core/error.h"
 #include "tests/testing/test_util.h"
@@ -28,7 +28,8 @@ struct ClusterLike {
   }
 };
 
-std::string ErrorOf(const std::string& yaml, const std::vector<std::string>& sets = {}) {
+std::string ErrorOf(const std::string& yaml,
+                    const std::vector<std::string>& sets = {}) {
   try {
     const Config c = Config::FromString("configs/x.yaml", yaml, sets);
     ClusterLike o;
@@ -40,7 +41,9 @@ std::string ErrorOf(const std::string& yaml, const std::vector<std::string>& set
 }
 
 TEST(Config, NominalReadsValuesAndGlobals) {
-  const Config c = Config::FromString("configs/x.yaml", "device: cpu\nthreads: 2\nseed: 7\nclusters:\n  k: 12\n  list: [1, 2]\n");
+  const Config c = Config::FromString(
+      "configs/x.yaml",
+      "device: cpu\nthreads: 2\nseed: 7\nclusters:\n  k: 12\n  list: [1, 2]\n");
   EXPECT_EQ(c.global().threads, 2);
   EXPECT_EQ(c.global().seed, 7u);
   EXPECT_EQ(c.name(), "x");
@@ -52,29 +55,41 @@ TEST(Config, NominalReadsValuesAndGlobals) {
 }
 
 TEST(Config, WrongTypeNamesFileLineAndKey) {
-  EXPECT_EQ(ErrorOf("seed: 1\nclusters:\n  k: ten\n"), "configs/x.yaml:3: clusters.k: cannot parse 'ten' as an integer");
-  EXPECT_EQ(ErrorOf("clusters:\n  tol: 1e-3x\n"), "configs/x.yaml:2: clusters.tol: cannot parse '1e-3x' as a number");
-  EXPECT_EQ(ErrorOf("clusters:\n  flag: yes\n"), "configs/x.yaml:2: clusters.flag: cannot parse 'yes' as a boolean (true/false)");
-  EXPECT_EQ(ErrorOf("clusters:\n  k: 2.5\n"), "configs/x.yaml:2: clusters.k: cannot parse '2.5' as an integer");
+  EXPECT_EQ(ErrorOf("seed: 1\nclusters:\n  k: ten\n"),
+            "configs/x.yaml:3: clusters.k: cannot parse 'ten' as an integer");
+  EXPECT_EQ(ErrorOf("clusters:\n  tol: 1e-3x\n"),
+            "configs/x.yaml:2: clusters.tol: cannot parse '1e-3x' as a number");
+  EXPECT_EQ(ErrorOf("clusters:\n  flag: yes\n"),
+            "configs/x.yaml:2: clusters.flag: cannot parse 'yes' as a boolean "
+            "(true/false)");
+  EXPECT_EQ(ErrorOf("clusters:\n  k: 2.5\n"),
+            "configs/x.yaml:2: clusters.k: cannot parse '2.5' as an integer");
 }
 
 TEST(Config, OutOfRangeNamesFileLineAndKey) {
-  EXPECT_EQ(ErrorOf("\nclusters:\n  subset: all\n  k: 0\n"), "configs/x.yaml:4: clusters.k: must be > 1, got 0");
+  EXPECT_EQ(ErrorOf("\nclusters:\n  subset: all\n  k: 0\n"),
+            "configs/x.yaml:4: clusters.k: must be > 1, got 0");
   EXPECT_EQ(ErrorOf("clusters:\n  subset: some\n"),
-            "configs/x.yaml:2: clusters.subset: must be one of all | paper_2to4s, got 'some'");
+            "configs/x.yaml:2: clusters.subset: must be one of all | "
+            "paper_2to4s, got 'some'");
 }
 
 TEST(Config, UnknownKeyNamesFileLineAndKey) {
   EXPECT_EQ(ErrorOf("clusters:\n  k: 3\n  n_iinit: 4\n"),
-            "configs/x.yaml:3: clusters.n_iinit: unknown key (allowed: k, tol, subset, flag, list)");
+            "configs/x.yaml:3: clusters.n_iinit: unknown key (allowed: k, tol, "
+            "subset, flag, list)");
 }
 
 TEST(Config, SetGoesThroughTheSameValidation) {
-  EXPECT_EQ(ErrorOf("clusters:\n  k: 3\n", {"clusters.k=0"}), "--set clusters.k=0: clusters.k: must be > 1, got 0");
-  EXPECT_EQ(ErrorOf("", {"clusters.k=ten"}), "--set clusters.k=ten: clusters.k: cannot parse 'ten' as an integer");
+  EXPECT_EQ(ErrorOf("clusters:\n  k: 3\n", {"clusters.k=0"}),
+            "--set clusters.k=0: clusters.k: must be > 1, got 0");
+  EXPECT_EQ(
+      ErrorOf("", {"clusters.k=ten"}),
+      "--set clusters.k=ten: clusters.k: cannot parse 'ten' as an integer");
   EXPECT_EQ(ErrorOf("", {"clusters.bogus=1"}).substr(0, 54),
             "--set clusters.bogus=1: clusters.bogus: unknown key (a");
-  const Config c = Config::FromString("x.yaml", "clusters:\n  k: 3\n", {"clusters.k=9", "threads=1"});
+  const Config c = Config::FromString(
+      "x.yaml", "clusters:\n  k: 3\n", {"clusters.k=9", "threads=1"});
   ClusterLike o;
   o.Read(c.Section("clusters"));
   EXPECT_EQ(o.k, 9);
@@ -87,7 +102,8 @@ TEST(Config, RejectsMalformedSetAndYaml) {
     Config::FromString("x.yaml", "a:\n  b: [1, 2\n");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("YAML syntax error"), std::string::npos);
+    EXPECT_NE(std::string(e.what()).find("YAML syntax error"),
+              std::string::npos);
   }
 }
 

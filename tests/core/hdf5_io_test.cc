@@ -1,9 +1,9 @@
 #include "pipeline/core/hdf5_io.h"
 
-#include <gtest/gtest.h>
-
 #include <cstdlib>
 #include <filesystem>
+
+#include <gtest/gtest.h>
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/file_util.h"
@@ -32,7 +32,8 @@ TEST(Hdf5Io, RoundTripKeepsRowMajorLayout) {
   EXPECT_EQ(m.data()[1], 2);
   EXPECT_EQ(m(1, 0), 4);
   EXPECT_EQ(r.ReadI32("/train/motion"), (std::vector<int32_t>{7, 8}));
-  EXPECT_EQ(r.ReadStrings("/names"), (std::vector<std::string>{"walk", "kick left"}));
+  EXPECT_EQ(r.ReadStrings("/names"),
+            (std::vector<std::string>{"walk", "kick left"}));
   EXPECT_EQ(r.ReadAttribute("/", "config"), "seed: 1");
   EXPECT_EQ(r.List("/"), (std::vector<std::string>{"names", "train"}));
   EXPECT_TRUE(r.Has("/train/motion"));
@@ -52,7 +53,9 @@ TEST(Hdf5Io, H5dumpReadsTheFile) {
   const std::string path = testing::TestDir() + "/a.h5";
   WriteSample(path);
   const std::string out = path + ".txt";
-  ASSERT_EQ(std::system(("h5dump -d /train/features " + path + " > " + out).c_str()), 0);
+  ASSERT_EQ(
+      std::system(("h5dump -d /train/features " + path + " > " + out).c_str()),
+      0);
   const std::string text = ReadFile(out);
   EXPECT_NE(text.find("H5T_IEEE_F32LE"), std::string::npos);
   EXPECT_NE(text.find("(0,0): 1, 2, 3"), std::string::npos) << text;
@@ -75,13 +78,15 @@ TEST(Hdf5Io, ReaderNamesFileAndDatasetOnMismatch) {
     r.ReadMatrixF32("/train/features", 263);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), path + ": /train/features: expected shape [*, 263], got [2, 3]");
+    EXPECT_EQ(std::string(e.what()),
+              path + ": /train/features: expected shape [*, 263], got [2, 3]");
   }
   try {
     r.ReadF32("/train/motion");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), path + ": /train/motion: expected float data, got integer");
+    EXPECT_EQ(std::string(e.what()),
+              path + ": /train/motion: expected float data, got integer");
   }
   try {
     r.ReadF32("/missing");

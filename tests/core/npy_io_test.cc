@@ -1,10 +1,10 @@
 #include "pipeline/core/npy_io.h"
 
-#include <gtest/gtest.h>
-
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
+
+#include <gtest/gtest.h>
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/file_util.h"
@@ -29,7 +29,8 @@ std::string ExpectInputError(const std::string& path) {
 }
 
 TEST(NpyIo, ReadsRealHumanMl3dFeatures) {
-  const std::string path = testing::SharedPath("data/humanml3d-sample/new_joint_vecs/012314.npy");
+  const std::string path =
+      testing::SharedPath("data/humanml3d-sample/new_joint_vecs/012314.npy");
   std::vector<int64_t> shape;
   const std::vector<float> v = ReadNpyAsFloat(path, {-1, 263}, true, &shape);
   ASSERT_EQ(shape, (std::vector<int64_t>{170, 263}));
@@ -38,10 +39,11 @@ TEST(NpyIo, ReadsRealHumanMl3dFeatures) {
 }
 
 TEST(NpyIo, RoundTripIsByteIdenticalToNumpyFiles) {
-  for (const char* rel : {"data/humanml3d-sample/new_joints/012314.npy",
-                          "data/humanml3d-sample/Mean.npy",
-                          "data/humanml3d-sample/evaluator_std.npy",
-                          "data/humanml3d-sample/golden/b_step1_uniform_skeleton.npy"}) {
+  for (const char* rel :
+       {"data/humanml3d-sample/new_joints/012314.npy",
+        "data/humanml3d-sample/Mean.npy",
+        "data/humanml3d-sample/evaluator_std.npy",
+        "data/humanml3d-sample/golden/b_step1_uniform_skeleton.npy"}) {
     const std::string path = testing::SharedPath(rel);
     const std::string original = ReadFile(path);
     EXPECT_EQ(SerializeNpy(ParseNpy(path, original)), original) << rel;
@@ -58,17 +60,26 @@ TEST(NpyIo, NumpyReadsWhatWeWrite) {
   const std::string script =
       "import numpy as np; a=np.load('" + dir + "/a.npy'); b=np.load('" + dir +
       "/b.npy'); assert a.shape==(2,3,4) and a.dtype==np.float32; "
-      "assert a[1,2,3]==0.5*23-3 and a[0,0,1]==-2.5; assert b.dtype==np.int64 and list(b)==[1,-2,3]";
+      "assert a[1,2,3]==0.5*23-3 and a[0,0,1]==-2.5; assert b.dtype==np.int64 "
+      "and list(b)==[1,-2,3]";
   EXPECT_EQ(RunPython(script), "ok");
 }
 
 TEST(NpyIo, ReadsFortranOrderAndBigEndianCorrectly) {
   const std::string dir = testing::TestDir();
-  const std::string script = "import numpy as np; a=np.arange(12,dtype='<f8').reshape(3,4)*1.5; "
-                             "np.save('" + dir + "/f.npy', np.asfortranarray(a)); "
-                             "np.save('" + dir + "/be.npy', a.astype('>f4')); "
-                             "np.save('" + dir + "/bi.npy', np.arange(6, dtype='>i4').reshape(2,3)); "
-                             "np.save('" + dir + "/bool.npy', np.array([True, False, True]))";
+  const std::string script =
+      "import numpy as np; a=np.arange(12,dtype='<f8').reshape(3,4)*1.5; "
+      "np.save('" +
+      dir +
+      "/f.npy', np.asfortranarray(a)); "
+      "np.save('" +
+      dir +
+      "/be.npy', a.astype('>f4')); "
+      "np.save('" +
+      dir +
+      "/bi.npy', np.arange(6, dtype='>i4').reshape(2,3)); "
+      "np.save('" +
+      dir + "/bool.npy', np.array([True, False, True]))";
   ASSERT_EQ(RunPython(script), "ok");
   std::vector<int64_t> shape;
   const auto f = ReadNpyAsDouble(dir + "/f.npy", {3, 4}, true, &shape);
@@ -85,8 +96,10 @@ TEST(NpyIo, ReadsFortranOrderAndBigEndianCorrectly) {
 
 TEST(NpyIo, RejectsTruncatedFileNamingIt) {
   const std::string dir = testing::TestDir();
-  std::string bytes = ReadFile(testing::SharedPath("data/humanml3d-sample/Mean.npy"));
-  std::ofstream(dir + "/cut.npy", std::ios::binary) << bytes.substr(0, bytes.size() - 7);
+  std::string bytes =
+      ReadFile(testing::SharedPath("data/humanml3d-sample/Mean.npy"));
+  std::ofstream(dir + "/cut.npy", std::ios::binary)
+      << bytes.substr(0, bytes.size() - 7);
   const std::string message = ExpectInputError(dir + "/cut.npy");
   EXPECT_NE(message.find(dir + "/cut.npy"), std::string::npos) << message;
   EXPECT_NE(message.find("truncated data"), std::string::npos) << message;
@@ -94,26 +107,31 @@ TEST(NpyIo, RejectsTruncatedFileNamingIt) {
 
 TEST(NpyIo, RejectsObjectDtype) {
   const std::string dir = testing::TestDir();
-  ASSERT_EQ(RunPython("import numpy as np; np.save('" + dir + "/o.npy', np.array([1, 'a'], dtype=object))"),
+  ASSERT_EQ(RunPython("import numpy as np; np.save('" + dir +
+                      "/o.npy', np.array([1, 'a'], dtype=object))"),
             "ok");
   const std::string message = ExpectInputError(dir + "/o.npy");
-  EXPECT_NE(message.find("object arrays are not supported"), std::string::npos) << message;
+  EXPECT_NE(message.find("object arrays are not supported"), std::string::npos)
+      << message;
   EXPECT_NE(message.find("o.npy"), std::string::npos) << message;
 }
 
 TEST(NpyIo, RejectsBadMagic) {
   const std::string dir = testing::TestDir();
   std::ofstream(dir + "/x.npy", std::ios::binary) << "hello world, not numpy";
-  EXPECT_NE(ExpectInputError(dir + "/x.npy").find("bad magic"), std::string::npos);
+  EXPECT_NE(ExpectInputError(dir + "/x.npy").find("bad magic"),
+            std::string::npos);
 }
 
 TEST(NpyIo, ShapeMismatchNamesFileAndShapes) {
-  const std::string path = testing::SharedPath("data/humanml3d-sample/new_joints/012314.npy");
+  const std::string path =
+      testing::SharedPath("data/humanml3d-sample/new_joints/012314.npy");
   try {
     ReadNpyAsFloat(path, {-1, 263}, false, nullptr);
     FAIL() << "expected InputError";
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), path + ": expected shape [*, 263], got [170, 22, 3]");
+    EXPECT_EQ(std::string(e.what()),
+              path + ": expected shape [*, 263], got [170, 22, 3]");
   }
 }
 
@@ -126,7 +144,8 @@ TEST(NpyIo, RejectsNonFiniteWhenAsked) {
     ReadNpyAsFloat(dir + "/nan.npy", {3}, true, nullptr);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("flat index 1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("flat index 1"), std::string::npos)
+        << e.what();
   }
 }
 
@@ -138,7 +157,9 @@ TEST(NpyIo, RejectsIntegerDataWhereFloatsAreNeeded) {
     ReadNpyAsFloat(dir + "/i.npy", {}, false, nullptr);
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_NE(std::string(e.what()).find("expected float32 or float64, got int64"), std::string::npos);
+    EXPECT_NE(
+        std::string(e.what()).find("expected float32 or float64, got int64"),
+        std::string::npos);
   }
 }
 

@@ -1,9 +1,9 @@
 #include "pipeline/checkpoint.h"
 
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <fstream>
+
+#include <gtest/gtest.h>
 
 #include "pipeline/core/file_util.h"
 #include "tests/testing/test_util.h"
@@ -49,7 +49,8 @@ TEST(CheckpointStore, UncommittedTempIsIgnoredAndRemoved) {
   {
     CheckpointStore store(dir, "k");
     Save(&store, 0);
-    std::ofstream(store.TempPathFor(1)) << "half written";  // killed before Commit
+    std::ofstream(store.TempPathFor(1))
+        << "half written";  // killed before Commit
   }
   CheckpointStore again(dir, "k");
   EXPECT_EQ(*again.LatestStep(), 0);

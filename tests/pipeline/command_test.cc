@@ -1,14 +1,14 @@
 // End-to-end checks of the `comand` binary: start-up time of commands that
 // need no torch, the lazy libtorch plugin, and error exits.
 
-#include <gtest/gtest.h>
-#include <sys/wait.h>
-
 #include <array>
 #include <chrono>
 #include <cstdio>
 #include <fstream>
 #include <thread>
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
 
 #include "tests/testing/test_util.h"
 
@@ -26,7 +26,8 @@ Result RunComand(const std::string& args) {
   FILE* pipe = popen(cmd.c_str(), "r");
   std::array<char, 4096> buf;
   size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0) r.output.append(buf.data(), n);
+  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0)
+    r.output.append(buf.data(), n);
   const int status = pclose(pipe);
   r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
   return r;
@@ -39,7 +40,10 @@ double BestStartMs(const std::string& args, int reps = 7) {
   for (int i = 0; i < reps; ++i) {
     const auto t0 = std::chrono::steady_clock::now();
     RunComand(args);
-    best = std::min(best, std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count());
+    best = std::min(best,
+                    std::chrono::duration<double, std::milli>(
+                        std::chrono::steady_clock::now() - t0)
+                        .count());
   }
   return best;
 }
@@ -47,17 +51,21 @@ double BestStartMs(const std::string& args, int reps = 7) {
 TEST(Command, NonTorchCommandsStartFast) {
   const std::string dir = testing::TestDir();
   std::ofstream(dir + "/c.yaml") << "seed: 1\n";
-  for (const std::string& args : {std::string("--help"), std::string("features --help"),
-                                 "status " + dir + "/c.yaml --workdir " + dir + "/w"}) {
+  for (const std::string& args :
+       {std::string("--help"),
+        std::string("features --help"),
+        "status " + dir + "/c.yaml --workdir " + dir + "/w"}) {
     const double ms = BestStartMs(args);
-    RecordProperty("start_ms_" + args.substr(0, args.find(' ')), std::to_string(ms));
+    RecordProperty("start_ms_" + args.substr(0, args.find(' ')),
+                   std::to_string(ms));
     std::printf("start-up %-40s %.1f ms\n", args.substr(0, 40).c_str(), ms);
     EXPECT_LT(ms, 50.0) << args;
   }
 }
 
 TEST(Command, BinaryDoesNotLinkLibtorch) {
-  const std::string cmd = "readelf -d " + testing::BinaryDir() + "/comand | grep NEEDED | grep -c torch";
+  const std::string cmd = "readelf -d " + testing::BinaryDir() +
+                          "/comand | grep NEEDED | grep -c torch";
   FILE* pipe = popen(cmd.c_str(), "r");
   char buf[16] = {0};
   fread(buf, 1, sizeof(buf) - 1, pipe);
@@ -71,7 +79,10 @@ TEST(Command, TorchInfoLoadsThePluginAndSetsThreads) {
   EXPECT_NE(r.output.find("libtorch 1.13"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("threads 2"), std::string::npos) << r.output;
   const Result all = RunComand("torch-info --threads 0");
-  EXPECT_NE(all.output.find("threads " + std::to_string(std::thread::hardware_concurrency())), std::string::npos)
+  EXPECT_NE(
+      all.output.find("threads " +
+                      std::to_string(std::thread::hardware_concurrency())),
+      std::string::npos)
       << all.output;
 }
 
@@ -82,17 +93,29 @@ TEST(Command, TorchInfoRejectsUnavailableCuda) {
 }
 
 TEST(Command, UnbuiltSubcommandsSaySoAndFail) {
-  for (const char* sub : {"ik --joints a.npy --out b.npy", "metrics --text t.npy --motion m.npy",
-                          "generate --run r --text hi --seconds 2 --out x.npy"}) {
+  for (const char* sub :
+       {"ik --joints a.npy --out b.npy",
+        "metrics --text t.npy --motion m.npy",
+        "generate --run r --text hi --seconds 2 --out x.npy"}) {
     const Result r = RunComand(sub);
     EXPECT_NE(r.status, 0) << sub;
-    EXPECT_NE(r.output.find("not built in this version"), std::string::npos) << r.output;
+    EXPECT_NE(r.output.find("not built in this version"), std::string::npos)
+        << r.output;
   }
 }
 
 TEST(Command, EverySubcommandHasHelp) {
-  for (const char* sub : {"run", "status", "features", "recover", "ik", "bvh", "metrics", "generate", "compose",
-                          "embed", "torch-info"}) {
+  for (const char* sub : {"run",
+                          "status",
+                          "features",
+                          "recover",
+                          "ik",
+                          "bvh",
+                          "metrics",
+                          "generate",
+                          "compose",
+                          "embed",
+                          "torch-info"}) {
     const Result r = RunComand(std::string(sub) + " --help");
     EXPECT_EQ(r.status, 0) << sub << ": " << r.output;
     EXPECT_NE(r.output.find("Usage"), std::string::npos) << sub;
@@ -104,7 +127,10 @@ TEST(Command, ConfigErrorsNameFileLineAndKey) {
   std::ofstream(dir + "/bad.yaml") << "seed: 1\nthreads: many\n";
   const Result r = RunComand("status " + dir + "/bad.yaml");
   EXPECT_NE(r.status, 0);
-  EXPECT_NE(r.output.find(dir + "/bad.yaml:2: threads: cannot parse 'many' as an integer"), std::string::npos)
+  EXPECT_NE(
+      r.output.find(dir +
+                    "/bad.yaml:2: threads: cannot parse 'many' as an integer"),
+      std::string::npos)
       << r.output;
 }
 

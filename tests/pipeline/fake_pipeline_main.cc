@@ -1,11 +1,11 @@
 // A `comand run` over the fake stages (fake_stages.h), for the kill-and-
 // resume test: fake_pipeline CONFIG WORKDIR [--set key=value]...
 
-#include <glog/logging.h>
-
 #include <cstdlib>
 #include <string>
 #include <vector>
+
+#include <glog/logging.h>
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/logging.h"

@@ -24,11 +24,14 @@ class StageA : public Stage {
     CheckGe(n, "value", value_, 0);
   }
   const char* Name() const override { return "a"; }
-  Json Params() const override { return {{"value", value_}, {"slow_bytes", slow_bytes_}}; }
+  Json Params() const override {
+    return {{"value", value_}, {"slow_bytes", slow_bytes_}};
+  }
   std::string CodeVersion() const override { return "1"; }
   StageReport Run(const RunContext& ctx) override {
     StageReport r;
-    WriteFileAtomic((ctx.stage_dir / "a.txt").string(), "a:" + std::to_string(value_));
+    WriteFileAtomic((ctx.stage_dir / "a.txt").string(),
+                    "a:" + std::to_string(value_));
     r.outputs.push_back("a.txt");
     if (slow_bytes_ > 0) {
       // Many datasets written one after another: a kill lands mid-file.
@@ -102,7 +105,8 @@ class StageT : public Stage {
       std::ofstream(ctx.checkpoints->TempPathFor(step)) << sum;
       ctx.checkpoints->Commit(step);
     }
-    WriteFileAtomic((ctx.stage_dir / "t.txt").string(), "sum=" + std::to_string(sum));
+    WriteFileAtomic((ctx.stage_dir / "t.txt").string(),
+                    "sum=" + std::to_string(sum));
     StageReport r;
     r.outputs = {"t.txt"};
     r.num_items = steps_;
@@ -118,7 +122,9 @@ class StageT : public Stage {
 
 class StageC : public Stage {
  public:
-  explicit StageC(const Config& c) { c.Section("c").RejectUnknownKeys(std::vector<std::string>{}); }
+  explicit StageC(const Config& c) {
+    c.Section("c").RejectUnknownKeys(std::vector<std::string>{});
+  }
   const char* Name() const override { return "c"; }
   Json Params() const override { return Json::object(); }
   std::string CodeVersion() const override { return "1"; }
@@ -135,14 +141,24 @@ class StageC : public Stage {
 
 }  // namespace
 
-void SetFakeCodeVersion(const std::string& version) { g_code_version = version; }
+void SetFakeCodeVersion(const std::string& version) {
+  g_code_version = version;
+}
 
 Registry FakeRegistry() {
   std::vector<StageEntry> e;
-  e.push_back({"a", {}, false, "", [](const Config& c) { return std::make_unique<StageA>(c); }});
-  e.push_back({"b", {"a"}, false, "", [](const Config& c) { return std::make_unique<StageB>(c); }});
-  e.push_back({"t", {"a"}, false, "", [](const Config& c) { return std::make_unique<StageT>(c); }});
-  e.push_back({"c", {"b", "t"}, false, "", [](const Config& c) { return std::make_unique<StageC>(c); }});
+  e.push_back({"a", {}, false, "", [](const Config& c) {
+                 return std::make_unique<StageA>(c);
+               }});
+  e.push_back({"b", {"a"}, false, "", [](const Config& c) {
+                 return std::make_unique<StageB>(c);
+               }});
+  e.push_back({"t", {"a"}, false, "", [](const Config& c) {
+                 return std::make_unique<StageT>(c);
+               }});
+  e.push_back({"c", {"b", "t"}, false, "", [](const Config& c) {
+                 return std::make_unique<StageC>(c);
+               }});
   e.push_back({"d", {"c"}, false, "issue #0 (not built)", nullptr});
   return Registry(std::move(e));
 }

@@ -2,16 +2,16 @@
 // a training stage), resumes it, and checks that the final outputs hash
 // exactly as an uninterrupted run's and that no corrupt artifact is left.
 
-#include <gtest/gtest.h>
-#include <signal.h>
-#include <sys/wait.h>
-#include <unistd.h>
-
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 #include <random>
 #include <thread>
+
+#include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
+#include <unistd.h>
 
 #include "pipeline/core/json_io.h"
 #include "pipeline/runner.h"
@@ -28,11 +28,18 @@ const char* kConfig =
 
 // Runs the fake pipeline; kills it after `kill_after_ms` (< 0: never).
 // Returns true when it ran to completion.
-bool RunFake(const std::string& config, const std::string& work, int kill_after_ms) {
-  const std::string exe = testing::BinaryDir() + "/tests/pipeline/comand_fake_pipeline";
+bool RunFake(const std::string& config,
+             const std::string& work,
+             int kill_after_ms) {
+  const std::string exe =
+      testing::BinaryDir() + "/tests/pipeline/comand_fake_pipeline";
   const pid_t pid = fork();
   if (pid == 0) {
-    execl(exe.c_str(), exe.c_str(), config.c_str(), work.c_str(), static_cast<char*>(nullptr));
+    execl(exe.c_str(),
+          exe.c_str(),
+          config.c_str(),
+          work.c_str(),
+          static_cast<char*>(nullptr));
     _exit(127);
   }
   if (kill_after_ms >= 0) {
@@ -46,7 +53,8 @@ bool RunFake(const std::string& config, const std::string& work, int kill_after_
 
 Json Outputs(const std::string& work) {
   Json all;
-  for (const char* s : {"a", "b", "t", "c"}) all[s] = ReadJson(work + "/" + s + "/stage.json")["outputs"];
+  for (const char* s : {"a", "b", "t", "c"})
+    all[s] = ReadJson(work + "/" + s + "/stage.json")["outputs"];
   return all;
 }
 

@@ -1,9 +1,9 @@
 #include "pipeline/runner.h"
 
-#include <gtest/gtest.h>
-
 #include <filesystem>
 #include <fstream>
+
+#include <gtest/gtest.h>
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/file_util.h"
@@ -23,23 +23,28 @@ class RunnerTest : public ::testing::Test {
   }
   void TearDown() override { testing::SetFakeCodeVersion("1"); }
 
-  RunSummary Run(const std::vector<std::string>& sets = {}, const std::string& until = "",
+  RunSummary Run(const std::vector<std::string>& sets = {},
+                 const std::string& until = "",
                  const std::vector<std::string>& force = {}) {
     const Config config = Config::FromString("fake.yaml", yaml_, sets);
     Runner runner(registry_, config, {dir_, until, force});
     return runner.Run();
   }
-  std::vector<std::string> StatusLines(const std::vector<std::string>& sets = {}) {
+  std::vector<std::string> StatusLines(
+      const std::vector<std::string>& sets = {}) {
     const Config config = Config::FromString("fake.yaml", yaml_, sets);
     Runner runner(registry_, config, {dir_, "", {}});
     std::vector<std::string> lines;
     for (const auto& s : runner.Status()) lines.push_back(FormatStatus(s));
     return lines;
   }
-  std::string Read(const std::string& rel) { return ReadFile(dir_ + "/" + rel); }
+  std::string Read(const std::string& rel) {
+    return ReadFile(dir_ + "/" + rel);
+  }
 
   std::string dir_;
-  std::string yaml_ = "seed: 3\na:\n  value: 2\nb:\n  suffix: -x\nt:\n  steps: 4\n";
+  std::string yaml_ =
+      "seed: 3\na:\n  value: 2\nb:\n  suffix: -x\nt:\n  steps: 4\n";
   Registry registry_ = testing::FakeRegistry();
 };
 
@@ -53,13 +58,23 @@ TEST_F(RunnerTest, NominalRunsEverythingThenReusesIt) {
   const RunSummary second = Run();
   EXPECT_TRUE(second.ran.empty());
   EXPECT_EQ(second.reused, (Names{"a", "b", "t", "c"}));
-  EXPECT_EQ(StatusLines(), (Names{"a done", "b done", "t done", "c done", "d missing (not built yet: issue #0 (not built))"}));
+  EXPECT_EQ(StatusLines(),
+            (Names{"a done",
+                   "b done",
+                   "t done",
+                   "c done",
+                   "d missing (not built yet: issue #0 (not built))"}));
 }
 
 TEST_F(RunnerTest, StageJsonHasContentHashesOnly) {
   Run();
   const Json j = ReadJson(dir_ + "/b/stage.json");
-  for (const char* key : {"stage", "params_hash", "inputs", "outputs", "code_version", "summary"}) {
+  for (const char* key : {"stage",
+                          "params_hash",
+                          "inputs",
+                          "outputs",
+                          "code_version",
+                          "summary"}) {
     EXPECT_TRUE(j.contains(key)) << key;
   }
   EXPECT_EQ(j["outputs"]["b.txt"], Sha256File(dir_ + "/b/b.txt"));
@@ -130,7 +145,8 @@ TEST_F(RunnerTest, RejectsUnknownStageNames) {
     Run({}, "nope");
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()), "--until: unknown stage 'nope' (stages: a, b, t, c, d)");
+    EXPECT_EQ(std::string(e.what()),
+              "--until: unknown stage 'nope' (stages: a, b, t, c, d)");
   }
   EXPECT_THROW(Run({}, "", {"nope"}), InputError);
 }
@@ -141,7 +157,8 @@ TEST_F(RunnerTest, RejectsUnknownSectionWithLine) {
     Run();
     FAIL();
   } catch (const InputError& e) {
-    EXPECT_EQ(std::string(e.what()).substr(0, 21), "fake.yaml:8: windowz:") << e.what();
+    EXPECT_EQ(std::string(e.what()).substr(0, 21), "fake.yaml:8: windowz:")
+        << e.what();
   }
 }
 

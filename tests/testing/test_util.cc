@@ -1,9 +1,9 @@
 #include "tests/testing/test_util.h"
 
-#include <gtest/gtest.h>
-
 #include <cstdlib>
 #include <filesystem>
+
+#include <gtest/gtest.h>
 
 namespace comand::testing {
 namespace fs = std::filesystem;
@@ -11,7 +11,8 @@ namespace fs = std::filesystem;
 std::string TestDir() {
   const auto* info = ::testing::UnitTest::GetInstance()->current_test_info();
   std::string name = "unknown";
-  if (info != nullptr) name = std::string(info->test_suite_name()) + "." + info->name();
+  if (info != nullptr)
+    name = std::string(info->test_suite_name()) + "." + info->name();
   for (char& c : name) {
     if (c == '/') c = '_';
   }
@@ -23,7 +24,9 @@ std::string TestDir() {
 
 std::string SharedPath(const std::string& relative) {
   const char* env = std::getenv("COMAND_SHARED");
-  const fs::path base = env != nullptr ? fs::path(env) : fs::path(COMAND_SOURCE_DIR) / ".." / "shared";
+  const fs::path base = env != nullptr
+                            ? fs::path(env)
+                            : fs::path(COMAND_SOURCE_DIR) / ".." / "shared";
   return fs::weakly_canonical(base / relative).string();
 }
 

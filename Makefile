@@ -1,0 +1,57 @@
+# comand: a thin wrapper around CMake and ctest (style.md §13, architecture.md §2).
+#   make run    install what is missing, build, run configs/default.yaml
+#   make test   install what is missing, build, format check, all tests
+JOBS ?= 2
+BUILD ?= build
+CONFIG ?= configs/default.yaml
+CMAKE_FLAGS ?=
+PYTHON := /usr/bin/python3
+
+export CCACHE_SLOPPINESS := pch_defines,time_macros,include_file_mtime,include_file_ctime
+export CCACHE_DIR ?= $(HOME)/.cache/ccache
+
+SOURCES = $(shell git ls-files '*.cc' '*.h' 2>/dev/null)
+
+.PHONY: all build deps vectors run test bench format format-check tidy clean test-asan
+
+all: build
+
+deps:
+	@bash scripts/install-deps.sh
+
+$(BUILD)/CMakeCache.txt:
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release $(CMAKE_FLAGS)
+
+build: $(BUILD)/CMakeCache.txt
+	cmake --build $(BUILD) -j$(JOBS)
+
+vectors: build
+	@bash scripts/fetch-word-vectors.sh $(BUILD)/tools/comand_convert_word_vectors
+
+run: deps build vectors
+	$(BUILD)/comand run $(CONFIG)
+
+test: deps build vectors format-check
+	cd $(BUILD) && ctest --output-on-failure -j$(JOBS) --timeout 900
+
+bench: deps build
+	@bash scripts/bench.sh $(BUILD)
+
+format:
+	clang-format -i $(SOURCES)
+
+format-check:
+	@clang-format --dry-run --Werror $(SOURCES) && echo "format-check: $(words $(SOURCES)) files clean"
+
+tidy: $(BUILD)/CMakeCache.txt
+	clang-tidy -p $(BUILD) --quiet \
+	  --checks='-*,bugprone-*,performance-*,-bugprone-easily-swappable-parameters,-bugprone-narrowing-conversions' \
+	  $(filter %.cc,$(SOURCES))
+
+test-asan:
+	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCOMAND_SANITIZE=ON -DCOMAND_WITH_TORCH=OFF
+	cmake --build build-asan -j$(JOBS)
+	cd build-asan && ctest --output-on-failure -j$(JOBS) -LE torch
+
+clean:
+	rm -rf $(BUILD) build-asan

@@ -1,0 +1,16 @@
+# Real motion capture: the Bandai Namco Research Motion Dataset subset in
+# ../shared/data/bandai (CC BY-NC 4.0; labels and template captions).
+device: cpu
+threads: 0
+seed: 1
+
+ingest:
+  source: bvh
+  root: ../shared/data/bandai
+  mirror: true
+  min_frames: 40          # 20 fps feature frames; shorter loops are skipped
+  max_frames: 196         # longer clips are cut into segments of <= 196
+  split_long: true
+  bvh:
+    mapping: bandai       # SKELETON.md §6 (spine2 = mid(Spine, Chest))
+    scale: 0.01           # centimetres -> metres

@@ -1,0 +1,18 @@
+# `make run`: the built-in synthetic motions at small model sizes, sized for
+# 2 CPU cores (models.md §7: the training stages take <= 10 min together).
+# Sections appear as their stages land; every key is checked (a typo is an
+# error naming the line).
+device: cpu      # cpu | cuda | cuda:N (needs a CUDA libtorch)
+threads: 0       # 0 = all cores (libtorch, OpenMP loops and BLAS)
+seed: 1
+
+ingest:
+  source: synthetic
+  mirror: true            # mirrored copies share their original's split
+  min_frames: 40          # feature frames (HumanML3D loaders: 40 <= T' < 200)
+  max_frames: 199
+  split_fractions: [0.8, 0.1, 0.1]
+  synthetic:
+    num_motions: 480      # 40 clips per action, 12 actions
+    min_seconds: 2.0
+    max_seconds: 10.0

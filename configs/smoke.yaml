@@ -1,0 +1,13 @@
+# CI end-to-end run (`make test`): tiny sizes, the whole run <= 3 min on
+# 2 cores. Metric gates are added as the evaluation lands.
+device: cpu
+threads: 0
+seed: 7
+
+ingest:
+  source: synthetic
+  mirror: false
+  synthetic:
+    num_motions: 96       # 8 clips per action
+    min_seconds: 2.0
+    max_seconds: 6.0

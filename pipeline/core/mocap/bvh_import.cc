@@ -1,0 +1,66 @@
+#include "pipeline/core/mocap/bvh_import.h"
+
+#include <cmath>
+#include <sstream>
+
+#include "pipeline/core/error.h"
+#include "pipeline/core/mocap/fk.h"
+#include "pipeline/core/mocap/resample.h"
+
+namespace comand::mocap {
+namespace {
+
+void CheckPositive(const std::string& source,
+                   const std::string& field,
+                   double value) {
+  if (!std::isfinite(value) || value <= 0.0) {
+    std::ostringstream problem;
+    problem << "must be a finite number > 0, got " << value;
+    throw InputError(source, field, problem.str());
+  }
+}
+
+}  // namespace
+
+void BvhImportOptions::Check(const std::string& source,
+                             const std::string& section) const {
+  MappingFromOptions(*this, source, section);
+  CheckPositive(source, section + ".scale", scale);
+  CheckPositive(source, section + ".target_fps", target_fps);
+}
+
+JointMapping MappingFromOptions(const BvhImportOptions& options,
+                                const std::string& source,
+                                const std::string& section) {
+  if (options.mapping.empty()) {
+    return ParseJointMapping(
+        options.mapping_spec, source, section + ".mapping_spec");
+  }
+  const JointMapping base =
+      BuiltinMapping(options.mapping, source, section + ".mapping");
+  if (options.mapping_spec.empty()) return base;
+  return ParseJointMapping(
+      options.mapping_spec, source, section + ".mapping_spec", &base);
+}
+
+RowMatrixXd BvhClipToHumanMl3dJoints(const BvhClip& clip,
+                                     const JointMapping& mapping,
+                                     const BvhImportOptions& options,
+                                     const std::string& source) {
+  if (clip.NumFrames() < 1)
+    throw InputError(source, "Frames", "the clip has no frames");
+  const ResolvedMapping resolved = ResolveMapping(mapping, clip, source);
+  const RowMatrixXd joints =
+      ApplyMapping(resolved, ComputeWorldPositions(clip), options.scale);
+  return ResampleLinear(
+      joints, FpsFromFrameTime(clip.frame_time), options.target_fps);
+}
+
+RowMatrixXd LoadBvhAsHumanMl3dJoints(const std::string& path,
+                                     const BvhImportOptions& options) {
+  options.Check("options");
+  const JointMapping mapping = MappingFromOptions(options, "options");
+  return BvhClipToHumanMl3dJoints(ReadBvh(path), mapping, options, path);
+}
+
+}  // namespace comand::mocap

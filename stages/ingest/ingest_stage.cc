@@ -1,0 +1,247 @@
+#include "stages/ingest/ingest_stage.h"
+
+#include <algorithm>
+#include <filesystem>
+#include <map>
+#include <optional>
+#include <set>
+
+#include <glog/logging.h>
+
+#include "pipeline/core/logging.h"
+#include "pipeline/core/motion/stats.h"
+#include "pipeline/core/parallel.h"
+#include "stages/ingest/ingest_source.h"
+#include "stages/ingest/splits.h"
+
+namespace comand::stages {
+namespace {
+namespace fs = std::filesystem;
+
+Json OptionsJson(const IngestOptions& o) {
+  return {{"source", o.source},
+          {"root", o.source == "synthetic" ? "" : o.root},
+          {"mirror", o.mirror},
+          {"min_frames", o.min_frames},
+          {"max_frames", o.max_frames},
+          {"split_long", o.split_long},
+          {"max_motions", o.max_motions},
+          {"max_skipped_fraction", o.max_skipped_fraction},
+          {"foot_threshold", o.foot_threshold},
+          {"split_fractions", o.split_fractions},
+          {"bvh",
+           {{"mapping", o.bvh.mapping},
+            {"mapping_spec", o.bvh.mapping_spec},
+            {"scale", o.bvh.scale}}},
+          {"synthetic",
+           {{"num_motions", o.synthetic.num_motions},
+            {"min_seconds", o.synthetic.min_seconds},
+            {"max_seconds", o.synthetic.max_seconds},
+            {"actions", o.synthetic.actions},
+            {"random_placement", o.synthetic.random_placement}}}};
+}
+
+// Names -> indices in sorted order ("" = -1).
+std::vector<std::string> LabelTable(const std::vector<LoadedMotion>& motions,
+                                    std::string LoadedMotion::*field) {
+  std::set<std::string> names;
+  for (const auto& m : motions) {
+    if (!(m.*field).empty()) names.insert(m.*field);
+  }
+  return {names.begin(), names.end()};
+}
+
+int32_t IndexOf(const std::vector<std::string>& table,
+                const std::string& name) {
+  if (name.empty()) return -1;
+  return static_cast<int32_t>(
+      std::lower_bound(table.begin(), table.end(), name) - table.begin());
+}
+
+class IngestStage : public Stage {
+ public:
+  explicit IngestStage(const Config& config)
+      : options_(ReadIngestOptions(config.Section("ingest"))),
+        seed_(config.global().seed) {}
+
+  const char* Name() const override { return "ingest"; }
+  std::string CodeVersion() const override { return "1"; }
+  Json Params() const override { return OptionsJson(options_); }
+
+  StageReport Run(const RunContext& ctx) override {
+    std::unique_ptr<IngestSource> source = MakeSource();
+    const int64_t n = source->NumItems();
+    std::vector<std::optional<LoadedItem>> items(n);
+    std::vector<std::string> skip_category(n), skip_message(n);
+    Progress progress("ingest", n);
+    const int64_t batch = std::max<int64_t>(16, 8 * ctx.num_threads);
+    for (int64_t begin = 0; begin < n; begin += batch) {
+      const int64_t end = std::min(n, begin + batch);
+      ParallelFor(
+          end - begin, ctx.num_threads, Schedule::kDynamic, [&](int64_t k) {
+            const int64_t i = begin + k;
+            try {
+              items[i] = source->Load(i);
+            } catch (const SkipError& e) {
+              skip_category[i] = e.category();
+              skip_message[i] = e.what();
+            } catch (const InputError& e) {
+              skip_category[i] = "bad_input";
+              skip_message[i] = e.what();
+            }
+          });
+      for (int64_t i = begin; i < end; ++i) {
+        if (!skip_message[i].empty())
+          LOG(WARNING) << "skipping " << skip_message[i];
+      }
+      progress.Update(end);
+    }
+    return Assemble(
+        ctx, *source, &items, skip_category, skip_message, &progress);
+  }
+
+ private:
+  std::unique_ptr<IngestSource> MakeSource() const {
+    if (options_.source == "synthetic")
+      return MakeSyntheticSource(options_, seed_);
+    if (options_.source == "bvh") return MakeBvhSource(options_);
+    return MakeHumanMl3dSource(options_);
+  }
+
+  StageReport Assemble(const RunContext& ctx,
+                       const IngestSource& source,
+                       std::vector<std::optional<LoadedItem>>* items,
+                       const std::vector<std::string>& skip_category,
+                       const std::vector<std::string>& skip_message,
+                       Progress* progress) const {
+    const int64_t n = static_cast<int64_t>(items->size());
+    Json skipped = Json::object(), examples = Json::array();
+    int64_t num_skipped = 0, captions_generated = 0, notes = 0, dropped = 0;
+    for (int64_t i = 0; i < n; ++i) {
+      if (skip_message[i].empty()) continue;
+      ++num_skipped;
+      skipped[skip_category[i]] = skipped.value(skip_category[i], 0) + 1;
+      if (examples.size() < 50) examples.push_back(skip_message[i]);
+    }
+    if (n == 0 || num_skipped > options_.max_skipped_fraction * n) {
+      throw InputError(
+          options_.source == "synthetic" ? "ingest.synthetic" : options_.root,
+          "ingest",
+          std::to_string(num_skipped) + " of " + std::to_string(n) +
+              " inputs skipped, more than ingest.max_skipped_fraction = " +
+              std::to_string(options_.max_skipped_fraction));
+    }
+    // Splits per item (every segment and mirror of a clip shares it).
+    std::vector<int64_t> need_split;
+    std::vector<std::string> split_labels;
+    for (int64_t i = 0; i < n; ++i) {
+      if ((*items)[i] && !(*items)[i]->motions.empty() &&
+          !(*items)[i]->motions[0].has_split) {
+        need_split.push_back(i);
+        split_labels.push_back((*items)[i]->motions[0].content);
+      }
+    }
+    const std::vector<Split> splits =
+        StratifiedSplits(split_labels, options_.split_fractions, seed_);
+    for (size_t k = 0; k < need_split.size(); ++k) {
+      for (LoadedMotion& m : (*items)[need_split[k]]->motions)
+        m.record.split = splits[k];
+    }
+    std::vector<LoadedMotion> all;
+    std::vector<int64_t>
+        original_of;  // for bvh/synthetic mirrors: index in `all`
+    for (int64_t i = 0; i < n; ++i) {
+      if (!(*items)[i]) continue;
+      LoadedItem& item = *(*items)[i];
+      captions_generated += item.captions_generated;
+      notes += static_cast<int64_t>(item.notes.size());
+      dropped += static_cast<int64_t>(item.dropped.size());
+      for (const std::string& note : item.notes) LOG(WARNING) << note;
+      const int64_t first = static_cast<int64_t>(all.size());
+      int64_t originals = 0;
+      for (const LoadedMotion& m : item.motions)
+        originals += m.record.mirrored ? 0 : 1;
+      for (size_t k = 0; k < item.motions.size(); ++k) {
+        const bool mirrored = item.motions[k].record.mirrored;
+        original_of.push_back(mirrored && !item.motions[k].has_split
+                                  ? first + int64_t(k) - originals
+                                  : -1);
+        all.push_back(std::move(item.motions[k]));
+      }
+    }
+    items->clear();
+    MotionStore store;
+    store.source = options_.source;
+    store.config = ctx.config ? ctx.config->Dump() : "";
+    store.content_names = LabelTable(all, &LoadedMotion::content);
+    store.style_names = LabelTable(all, &LoadedMotion::style);
+    store.verb_names = LabelTable(all, &LoadedMotion::verb);
+    std::map<std::string, int32_t> by_name;
+    for (size_t i = 0; i < all.size(); ++i)
+      by_name.emplace(all[i].record.name, static_cast<int32_t>(i));
+    for (size_t i = 0; i < all.size(); ++i) {
+      MotionRecord r = std::move(all[i].record);
+      r.content = IndexOf(store.content_names, all[i].content);
+      r.style = IndexOf(store.style_names, all[i].style);
+      r.verb = IndexOf(store.verb_names, all[i].verb);
+      if (original_of[i] >= 0) {
+        r.mirror_of = static_cast<int32_t>(original_of[i]);
+      } else if (r.mirrored &&
+                 r.name.size() > 1) {  // HumanML3D: M012314 -> 012314
+        const auto it = by_name.find(r.name.substr(1));
+        if (it != by_name.end()) r.mirror_of = it->second;
+      }
+      store.motions.push_back(std::move(r));
+    }
+    if (!source.StatsFromData(&store.mean, &store.std)) {
+      std::vector<RowMatrixXf> clips;
+      for (const MotionRecord& r : store.motions) clips.push_back(r.features);
+      const motion::MeanStd s =
+          motion::ComputeMeanStd(clips, nullptr, "ingest");
+      store.mean = s.mean;
+      store.std = s.std;
+    }
+    WriteMotionStore((ctx.stage_dir / "motions.h5").string(), store);
+
+    StageReport report;
+    report.outputs = {"motions.h5"};
+    report.num_items = static_cast<int64_t>(store.motions.size());
+    report.num_skipped = num_skipped;
+    Json per_split = Json::object(), per_label = Json::object();
+    int64_t frames = 0;
+    for (const MotionRecord& r : store.motions) {
+      per_split[SplitName(r.split)] =
+          per_split.value(SplitName(r.split), 0) + 1;
+      if (r.content >= 0) {
+        const std::string& l = store.content_names[r.content];
+        per_label[l] = per_label.value(l, 0) + 1;
+      }
+      frames += r.features.rows();
+    }
+    report.summary = {{"inputs", n},
+                      {"motions", store.motions.size()},
+                      {"frames", frames},
+                      {"splits", per_split},
+                      {"labels", per_label},
+                      {"skipped", skipped},
+                      {"skipped_examples", examples},
+                      {"captions_generated", captions_generated},
+                      {"caption_errors", notes},
+                      {"sub_captions_dropped", dropped}};
+    progress->Finish(", " + std::to_string(store.motions.size()) +
+                     " motions, " + std::to_string(frames) + " frames, " +
+                     std::to_string(num_skipped) + " skipped");
+    return report;
+  }
+
+  IngestOptions options_;
+  uint64_t seed_ = 0;
+};
+
+}  // namespace
+
+std::unique_ptr<Stage> MakeIngestStage(const Config& config) {
+  return std::make_unique<IngestStage>(config);
+}
+
+}  // namespace comand::stages
