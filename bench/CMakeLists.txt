@@ -1,5 +1,9 @@
 # Benchmark programs, one folder each; `make bench` runs them (scripts/bench.sh).
-foreach(suite motion mocap synth core stages)
+foreach(suite motion mocap synth core stages torch)
+  # The libtorch benchmarks exist only when the torch stages are built.
+  if(suite STREQUAL "torch" AND NOT TARGET comand_torch)
+    continue()
+  endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)
     add_subdirectory(${suite})
   endif()

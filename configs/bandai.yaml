@@ -14,3 +14,6 @@ ingest:
   bvh:
     mapping: bandai       # SKELETON.md §6 (spine2 = mid(Spine, Chest))
     scale: 0.01           # centimetres -> metres
+
+windows:
+  train_stride: 5         # frames between training-window centres (1 in the paper; 5 on CPU)

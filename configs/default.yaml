@@ -16,3 +16,6 @@ ingest:
     num_motions: 480      # 40 clips per action, 12 actions
     min_seconds: 2.0
     max_seconds: 10.0
+
+windows:
+  train_stride: 5         # frames between training-window centres (1 in the paper; 5 on CPU)

@@ -10,3 +10,6 @@ ingest:
   mirror: true            # keep the M-clips listed in the split files
   min_frames: 40          # the loaders' 40 <= T' < 200
   max_frames: 199
+
+windows:
+  train_stride: 1         # one training window per frame, as the reference

@@ -11,3 +11,6 @@ ingest:
     num_motions: 96       # 8 clips per action
     min_seconds: 2.0
     max_seconds: 6.0
+
+windows:
+  train_stride: 5         # frames between training-window centres (1 in the paper; 5 on CPU)

@@ -7,6 +7,7 @@
 
 #include "pipeline/core/error.h"
 #include "stages/ingest/ingest_stage.h"
+#include "stages/windows/windows_stage.h"
 
 namespace comand {
 
@@ -55,54 +56,54 @@ std::vector<std::string> Registry::Closure(const std::string& source,
   return out;
 }
 
+namespace {
+
+using Factory = std::function<std::unique_ptr<Stage>(const Config&)>;
+
+StageEntry Built(const char* name,
+                 std::vector<std::string> inputs,
+                 Factory factory) {
+  return {name, std::move(inputs), false, "", std::move(factory)};
+}
+
+StageEntry Planned(const char* name,
+                   std::vector<std::string> inputs,
+                   bool torch,
+                   const char* issue) {
+  return {name, std::move(inputs), torch, issue, nullptr};
+}
+
+}  // namespace
+
 Registry DefaultRegistry() {
   std::vector<StageEntry> e;
-  e.push_back({"ingest", {}, false, "", [](const Config& c) {
-                 return stages::MakeIngestStage(c);
-               }});
-  e.push_back({"windows",
-               {"ingest"},
-               false,
-               "issue #4 (windows, PAE, latents)",
-               nullptr});
-  e.push_back({"pae",
-               {"ingest", "windows"},
-               true,
-               "issue #4 (windows, PAE, latents)",
-               nullptr});
-  e.push_back({"latents",
-               {"ingest", "windows", "pae"},
-               true,
-               "issue #4 (windows, PAE, latents)",
-               nullptr});
-  e.push_back({"clusters",
-               {"ingest", "latents"},
-               false,
-               "issue #5 (action clusters)",
-               nullptr});
+  e.push_back(Built("ingest", {}, stages::MakeIngestStage));
+  e.push_back(Built("windows", {"ingest"}, stages::MakeWindowsStage));
   e.push_back(
-      {"l2m", {"ingest", "latents"}, true, "issue #8 (synthesis)", nullptr});
+      Planned("pae", {"ingest", "windows"}, true, "issue #4 (PAE, latents)"));
+  e.push_back(Planned("latents",
+                      {"ingest", "windows", "pae"},
+                      true,
+                      "issue #4 (PAE, latents)"));
+  e.push_back(Planned(
+      "clusters", {"ingest", "latents"}, false, "issue #5 (action clusters)"));
   e.push_back(
-      {"t2l", {"ingest", "latents"}, true, "issue #8 (synthesis)", nullptr});
-  e.push_back({"generate",
-               {"ingest", "latents", "clusters", "l2m", "t2l"},
-               true,
-               "issue #8 (synthesis)",
-               nullptr});
+      Planned("l2m", {"ingest", "latents"}, true, "issue #8 (synthesis)"));
   e.push_back(
-      {"ik", {"generate"}, false, "issue #6 (inverse kinematics)", nullptr});
+      Planned("t2l", {"ingest", "latents"}, true, "issue #8 (synthesis)"));
+  e.push_back(Planned("generate",
+                      {"ingest", "latents", "clusters", "l2m", "t2l"},
+                      true,
+                      "issue #8 (synthesis)"));
   e.push_back(
-      {"evaluator", {"ingest"}, true, "issue #7 (evaluation)", nullptr});
-  e.push_back({"evaluate",
-               {"ingest", "ik", "evaluator"},
-               true,
-               "issue #7 (evaluation)",
-               nullptr});
-  e.push_back({"report",
-               {"clusters", "evaluate"},
-               false,
-               "issue #7 (evaluation)",
-               nullptr});
+      Planned("ik", {"generate"}, false, "issue #6 (inverse kinematics)"));
+  e.push_back(Planned("evaluator", {"ingest"}, true, "issue #7 (evaluation)"));
+  e.push_back(Planned("evaluate",
+                      {"ingest", "ik", "evaluator"},
+                      true,
+                      "issue #7 (evaluation)"));
+  e.push_back(Planned(
+      "report", {"clusters", "evaluate"}, false, "issue #7 (evaluation)"));
   return Registry(std::move(e));
 }
 

@@ -64,8 +64,7 @@ std::string FormatStatus(const StageStatus& s) {
     case StageState::kStale:
       return s.name + " stale: " + s.reason;
     case StageState::kMissing:
-      return s.name + " missing" +
-             (s.reason.empty() ? "" : " (" + s.reason + ")");
+      return s.name + " missing";
   }
   return s.name;
 }

@@ -66,7 +66,9 @@ class Runner {
       stages_;  // parallel to registry entries; null: not built
 };
 
-// "ingest done", "windows stale: parameters changed", "pae missing".
+// "ingest done", "windows stale: parameters changed", "pae missing" (the
+// exact line format of architecture.md §4; a missing stage's reason, such as
+// "not built yet", is reported separately).
 std::string FormatStatus(const StageStatus& status);
 
 // Content hash of a completed stage folder (SHA-256 of its outputs map), or

@@ -10,9 +10,11 @@
 
 #include <string>
 
+#include "pipeline/stage.h"
+
 namespace comand {
 
-constexpr int kTorchPluginAbiVersion = 1;
+constexpr int kTorchPluginAbiVersion = 2;
 
 struct TorchPluginApi {
   int abi_version;  // kTorchPluginAbiVersion of the plugin's build
@@ -26,6 +28,10 @@ struct TorchPluginApi {
   int (*num_threads)();
   // Whether CUDA is usable in this libtorch build.
   bool (*cuda_available)();
+  // Runs the torch stage `name` ("pae", "latents", ...) in `context`, after
+  // configure(); its options come from context.config. Throws InputError,
+  // or NotAvailableError for a name the plugin does not have.
+  StageReport (*run_stage)(const std::string& name, const RunContext& context);
 };
 
 }  // namespace comand

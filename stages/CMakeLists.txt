@@ -10,6 +10,8 @@ comand_add_library(NAME comand_stages
     ingest/motion_store.cc
     ingest/splits.cc
     ingest/synthetic_source.cc
+    windows/windows.cc
+    windows/windows_stage.cc
   PUBLIC_DEPS
     comand_core
     comand_motion

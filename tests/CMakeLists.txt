@@ -7,7 +7,11 @@ target_compile_definitions(comand_testing PRIVATE
   COMAND_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
 # Each module's tests live in their own folder with their own CMakeLists.
-foreach(module core motion mocap text pipeline stages synth)
+foreach(module core motion mocap text pipeline stages synth torch)
+  # The libtorch tests exist only when the torch stages are built.
+  if(module STREQUAL "torch" AND NOT TARGET comand_torch)
+    continue()
+  endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

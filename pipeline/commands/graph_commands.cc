@@ -40,8 +40,15 @@ void DoStatus(const GraphArgs& a) {
   const Config config = Config::Load(a.config, a.sets);
   const Registry registry = DefaultRegistry();
   Runner runner(registry, config, {a.work_dir, "", {}});
-  for (const StageStatus& s : runner.Status())
+  std::string not_built;
+  for (const StageStatus& s : runner.Status()) {
     std::cout << FormatStatus(s) << "\n";
+    if (s.state == StageState::kMissing && !s.reason.empty()) {
+      not_built += (not_built.empty() ? "" : ", ") + s.name;
+    }
+  }
+  if (!not_built.empty())
+    LOG(INFO) << "not built in this version: " << not_built;
 }
 
 }  // namespace

@@ -1,6 +1,8 @@
 // The built-in synthetic source: procedural clips with action labels and
 // template captions (pipeline/core/synth/synth.h).
 
+#include <algorithm>
+
 #include "pipeline/core/synth/synth.h"
 #include "stages/ingest/ingest_source.h"
 
@@ -13,6 +15,11 @@ class SyntheticSource : public IngestSource {
       : options_(options) {
     synth_ = options.synthetic;
     synth_.seed = seed;
+    // A clip of T frames has T - 1 feature rows: keep every clip above
+    // ingest.min_frames instead of generating clips that would be skipped.
+    synth_.min_seconds =
+        std::max(synth_.min_seconds, (options.min_frames + 1) / 20.0);
+    synth_.max_seconds = std::max(synth_.max_seconds, synth_.min_seconds);
     synth_.Check("ingest.synthetic");
     for (const std::string& name : synth_.actions) {
       synth::Action a;

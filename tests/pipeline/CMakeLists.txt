@@ -9,6 +9,7 @@ comand_add_test(NAME comand_pipeline_tests LABEL pipeline
     checkpoint_test.cc
     command_test.cc
     kill_resume_test.cc
+    motion_command_test.cc
     runner_test.cc
   DEPS comand_fake_stages)
 add_dependencies(comand_pipeline_tests comand comand_fake_pipeline)

@@ -93,3 +93,63 @@ TEST(KillResume, EveryKillPointResumesToIdenticalHashes) {
 
 }  // namespace
 }  // namespace comand
+
+namespace comand {
+namespace {
+
+// The real binary on the smoke config: killed inside ingest (generation and
+// the HDF5 write), then resumed, the motion store hashes as a clean run's.
+bool RunSmoke(const std::string& work, int kill_after_ms) {
+  const std::string exe = testing::BinaryDir() + "/comand";
+  const std::string config = testing::SourceDir() + "/configs/smoke.yaml";
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execl(exe.c_str(),
+          exe.c_str(),
+          "-q",
+          "run",
+          config.c_str(),
+          "--workdir",
+          work.c_str(),
+          "--until",
+          "ingest",
+          static_cast<char*>(nullptr));
+    _exit(127);
+  }
+  if (kill_after_ms >= 0) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(kill_after_ms));
+    kill(pid, SIGKILL);
+  }
+  int status = 0;
+  waitpid(pid, &status, 0);
+  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+}
+
+TEST(KillResume, SmokeIngestResumesToIdenticalStore) {
+  const std::string dir = testing::TestDir();
+  const auto t0 = std::chrono::steady_clock::now();
+  ASSERT_TRUE(RunSmoke(dir + "/clean", -1));
+  const int clean_ms =
+      static_cast<int>(std::chrono::duration<double, std::milli>(
+                           std::chrono::steady_clock::now() - t0)
+                           .count());
+  const Json expected = ReadJson(dir + "/clean/ingest/stage.json")["outputs"];
+  std::mt19937 rng(7);
+  for (int trial = 0; trial < 4; ++trial) {
+    const std::string work = dir + "/k" + std::to_string(trial);
+    RunSmoke(
+        work,
+        std::uniform_int_distribution<int>(5, std::max(10, clean_ms))(rng));
+    // A killed run leaves no store under the final name unless it is complete.
+    if (fs::exists(work + "/ingest/motions.h5") &&
+        fs::exists(work + "/ingest/stage.json")) {
+      EXPECT_EQ(ReadJson(work + "/ingest/stage.json")["outputs"], expected);
+    }
+    ASSERT_TRUE(RunSmoke(work, -1));
+    EXPECT_EQ(ReadJson(work + "/ingest/stage.json")["outputs"], expected)
+        << "trial " << trial;
+  }
+}
+
+}  // namespace
+}  // namespace comand

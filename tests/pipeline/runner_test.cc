@@ -59,11 +59,7 @@ TEST_F(RunnerTest, NominalRunsEverythingThenReusesIt) {
   EXPECT_TRUE(second.ran.empty());
   EXPECT_EQ(second.reused, (Names{"a", "b", "t", "c"}));
   EXPECT_EQ(StatusLines(),
-            (Names{"a done",
-                   "b done",
-                   "t done",
-                   "c done",
-                   "d missing (not built yet: issue #0 (not built))"}));
+            (Names{"a done", "b done", "t done", "c done", "d missing"}));
 }
 
 TEST_F(RunnerTest, StageJsonHasContentHashesOnly) {

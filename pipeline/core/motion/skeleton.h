@@ -38,8 +38,8 @@ enum Joint : int {
 extern const std::array<const char*, kNumJoints> kJointNames;
 
 // Parent of each joint; -1 for the root.
-constexpr std::array<int, kNumJoints> kParents = {-1, 0, 0, 0, 1, 2, 3, 4, 5, 6, 7,
-                                                   8, 9, 9, 9, 12, 13, 14, 16, 17, 18, 19};
+constexpr std::array<int, kNumJoints> kParents = {
+    -1, 0, 0, 0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 9, 9, 12, 13, 14, 16, 17, 18, 19};
 
 // Kinematic chains in the order the reference walks them (§2): right leg,
 // left leg, spine+head, right arm, left arm. Each parent precedes its child.
@@ -65,10 +65,11 @@ constexpr std::array<std::array<float, 3>, kNumJoints> kRawOffsets = {{
 
 // Target bone lengths in metres (float32 values of §2; joint 0 has none).
 constexpr std::array<float, kNumJoints> kTargetBoneLengths = {
-    0.0f,         0.10307397f, 0.10988337f, 0.13156824f, 0.39362326f, 0.39018822f,
-    0.14319022f,  0.43243313f, 0.42564353f, 0.057364736f, 0.14338176f, 0.14941902f,
-    0.21936005f,  0.13748677f, 0.14338283f, 0.10303923f, 0.13161398f, 0.12298438f,
-    0.25684002f,  0.26309186f, 0.26601171f, 0.26987642f};
+    0.0f,        0.10307397f, 0.10988337f, 0.13156824f, 0.39362326f,
+    0.39018822f, 0.14319022f, 0.43243313f, 0.42564353f, 0.057364736f,
+    0.14338176f, 0.14941902f, 0.21936005f, 0.13748677f, 0.14338283f,
+    0.10303923f, 0.13161398f, 0.12298438f, 0.25684002f, 0.26309186f,
+    0.26601171f, 0.26987642f};
 
 // Target offset of joint j = raw offset × bone length (float32 product).
 std::array<float, 3> TargetOffset(int joint);
