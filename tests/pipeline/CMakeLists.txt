@@ -13,3 +13,11 @@ comand_add_test(NAME comand_pipeline_tests LABEL pipeline
     runner_test.cc
   DEPS comand_fake_stages)
 add_dependencies(comand_pipeline_tests comand comand_fake_pipeline)
+
+# Timing test: its own binary, run alone (RUN_SERIAL), so that parallel
+# tests do not share the cores while it measures.
+add_executable(comand_startup_tests startup_test.cc)
+target_link_libraries(comand_startup_tests PRIVATE comand_testing GTest::gtest_main)
+target_compile_definitions(comand_startup_tests PRIVATE COMAND_BINARY_DIR="${PROJECT_BINARY_DIR}")
+add_dependencies(comand_startup_tests comand)
+gtest_discover_tests(comand_startup_tests PROPERTIES LABELS pipeline RUN_SERIAL TRUE DISCOVERY_TIMEOUT 60)

@@ -15,53 +15,7 @@
 namespace comand {
 namespace {
 
-struct Result {
-  int status = -1;
-  std::string output;  // stdout and stderr together
-};
-
-Result RunComand(const std::string& args) {
-  const std::string cmd = testing::BinaryDir() + "/comand " + args + " 2>&1";
-  Result r;
-  FILE* pipe = popen(cmd.c_str(), "r");
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0)
-    r.output.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
-}
-
-// Best of `reps` wall times in milliseconds (the minimum filters out noise
-// from other processes on a 2-core machine).
-double BestStartMs(const std::string& args, int reps = 7) {
-  double best = 1e9;
-  for (int i = 0; i < reps; ++i) {
-    const auto t0 = std::chrono::steady_clock::now();
-    RunComand(args);
-    best = std::min(best,
-                    std::chrono::duration<double, std::milli>(
-                        std::chrono::steady_clock::now() - t0)
-                        .count());
-  }
-  return best;
-}
-
-TEST(Command, NonTorchCommandsStartFast) {
-  const std::string dir = testing::TestDir();
-  std::ofstream(dir + "/c.yaml") << "seed: 1\n";
-  for (const std::string& args :
-       {std::string("--help"),
-        std::string("features --help"),
-        "status " + dir + "/c.yaml --workdir " + dir + "/w"}) {
-    const double ms = BestStartMs(args);
-    RecordProperty("start_ms_" + args.substr(0, args.find(' ')),
-                   std::to_string(ms));
-    std::printf("start-up %-40s %.1f ms\n", args.substr(0, 40).c_str(), ms);
-    EXPECT_LT(ms, 50.0) << args;
-  }
-}
+using testing::RunComand;
 
 TEST(Command, BinaryDoesNotLinkLibtorch) {
   const std::string cmd = "readelf -d " + testing::BinaryDir() +
@@ -74,11 +28,11 @@ TEST(Command, BinaryDoesNotLinkLibtorch) {
 }
 
 TEST(Command, TorchInfoLoadsThePluginAndSetsThreads) {
-  const Result r = RunComand("torch-info --threads 2");
+  const testing::CommandResult r = RunComand("torch-info --threads 2");
   ASSERT_EQ(r.status, 0) << r.output;
   EXPECT_NE(r.output.find("libtorch 1.13"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("threads 2"), std::string::npos) << r.output;
-  const Result all = RunComand("torch-info --threads 0");
+  const testing::CommandResult all = RunComand("torch-info --threads 0");
   EXPECT_NE(
       all.output.find("threads " +
                       std::to_string(std::thread::hardware_concurrency())),
@@ -87,7 +41,7 @@ TEST(Command, TorchInfoLoadsThePluginAndSetsThreads) {
 }
 
 TEST(Command, TorchInfoRejectsUnavailableCuda) {
-  const Result r = RunComand("torch-info --device cuda");
+  const testing::CommandResult r = RunComand("torch-info --device cuda");
   if (r.status == 0) GTEST_SKIP() << "CUDA is available here";
   EXPECT_NE(r.output.find("device"), std::string::npos) << r.output;
 }
@@ -97,7 +51,7 @@ TEST(Command, UnbuiltSubcommandsSaySoAndFail) {
        {"ik --joints a.npy --out b.npy",
         "metrics --text t.npy --motion m.npy",
         "generate --run r --text hi --seconds 2 --out x.npy"}) {
-    const Result r = RunComand(sub);
+    const testing::CommandResult r = RunComand(sub);
     EXPECT_NE(r.status, 0) << sub;
     EXPECT_NE(r.output.find("not built in this version"), std::string::npos)
         << r.output;
@@ -116,7 +70,7 @@ TEST(Command, EverySubcommandHasHelp) {
                           "compose",
                           "embed",
                           "torch-info"}) {
-    const Result r = RunComand(std::string(sub) + " --help");
+    const testing::CommandResult r = RunComand(std::string(sub) + " --help");
     EXPECT_EQ(r.status, 0) << sub << ": " << r.output;
     EXPECT_NE(r.output.find("Usage"), std::string::npos) << sub;
   }
@@ -125,7 +79,7 @@ TEST(Command, EverySubcommandHasHelp) {
 TEST(Command, ConfigErrorsNameFileLineAndKey) {
   const std::string dir = testing::TestDir();
   std::ofstream(dir + "/bad.yaml") << "seed: 1\nthreads: many\n";
-  const Result r = RunComand("status " + dir + "/bad.yaml");
+  const testing::CommandResult r = RunComand("status " + dir + "/bad.yaml");
   EXPECT_NE(r.status, 0);
   EXPECT_NE(
       r.output.find(dir +

@@ -31,24 +31,11 @@ const char* kConfig =
 bool RunFake(const std::string& config,
              const std::string& work,
              int kill_after_ms) {
-  const std::string exe =
-      testing::BinaryDir() + "/tests/pipeline/comand_fake_pipeline";
-  const pid_t pid = fork();
-  if (pid == 0) {
-    execl(exe.c_str(),
-          exe.c_str(),
-          config.c_str(),
-          work.c_str(),
-          static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  if (kill_after_ms >= 0) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(kill_after_ms));
-    kill(pid, SIGKILL);
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  return testing::RunProcess(
+      {testing::BinaryDir() + "/tests/pipeline/comand_fake_pipeline",
+       config,
+       work},
+      kill_after_ms);
 }
 
 Json Outputs(const std::string& work) {
@@ -100,29 +87,15 @@ namespace {
 // The real binary on the smoke config: killed inside ingest (generation and
 // the HDF5 write), then resumed, the motion store hashes as a clean run's.
 bool RunSmoke(const std::string& work, int kill_after_ms) {
-  const std::string exe = testing::BinaryDir() + "/comand";
-  const std::string config = testing::SourceDir() + "/configs/smoke.yaml";
-  const pid_t pid = fork();
-  if (pid == 0) {
-    execl(exe.c_str(),
-          exe.c_str(),
-          "-q",
-          "run",
-          config.c_str(),
-          "--workdir",
-          work.c_str(),
-          "--until",
-          "ingest",
-          static_cast<char*>(nullptr));
-    _exit(127);
-  }
-  if (kill_after_ms >= 0) {
-    std::this_thread::sleep_for(std::chrono::milliseconds(kill_after_ms));
-    kill(pid, SIGKILL);
-  }
-  int status = 0;
-  waitpid(pid, &status, 0);
-  return WIFEXITED(status) && WEXITSTATUS(status) == 0;
+  return testing::RunProcess({testing::BinaryDir() + "/comand",
+                              "-q",
+                              "run",
+                              testing::SourceDir() + "/configs/smoke.yaml",
+                              "--workdir",
+                              work,
+                              "--until",
+                              "ingest"},
+                             kill_after_ms);
 }
 
 TEST(KillResume, SmokeIngestResumesToIdenticalStore) {

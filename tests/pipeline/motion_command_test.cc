@@ -14,22 +14,10 @@
 namespace comand {
 namespace {
 
-struct Result {
-  int status = -1;
-  std::string output;
-};
+using testing::CommandResult;
 
-Result Comand(const std::string& args) {
-  FILE* pipe =
-      popen((testing::BinaryDir() + "/comand " + args + " 2>&1").c_str(), "r");
-  Result r;
-  std::array<char, 4096> buf;
-  size_t n;
-  while ((n = fread(buf.data(), 1, buf.size(), pipe)) > 0)
-    r.output.append(buf.data(), n);
-  const int status = pclose(pipe);
-  r.status = WIFEXITED(status) ? WEXITSTATUS(status) : -1;
-  return r;
+CommandResult Comand(const std::string& args) {
+  return testing::RunComand(args);
 }
 
 double MaxAbsDiff(const std::vector<float>& a, const std::vector<float>& b) {
@@ -42,7 +30,7 @@ double MaxAbsDiff(const std::vector<float>& a, const std::vector<float>& b) {
 
 TEST(MotionCommands, RecoverReproducesOfficialNewJoints) {
   const std::string out = testing::TestDir() + "/joints.npy";
-  const Result r = Comand(
+  const CommandResult r = Comand(
       "recover --features " +
       testing::SharedPath("data/humanml3d-sample/new_joint_vecs/012314.npy") +
       " --out " + out);
@@ -66,7 +54,7 @@ TEST(MotionCommands, FeaturesReproduceGoldenB) {
       true,
       nullptr);
   WriteNpyF64(dir + "/in.npy", {170, 22, 3}, joints.data());
-  const Result r =
+  const CommandResult r =
       Comand("features --joints " + dir + "/in.npy --out " + dir + "/f.npy");
   ASSERT_EQ(r.status, 0) << r.output;
   const auto ours = ReadNpyAsFloat(dir + "/f.npy", {169, 263}, true, nullptr);
@@ -83,7 +71,7 @@ TEST(MotionCommands, FeaturesRejectBadInputNamingTheFile) {
   const std::string dir = testing::TestDir();
   const float one[66] = {0};
   WriteNpyF32(dir + "/one.npy", {1, 22, 3}, one);
-  Result r =
+  CommandResult r =
       Comand("features --joints " + dir + "/one.npy --out " + dir + "/f.npy");
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find(dir + "/one.npy: need at least 2 frames"),
@@ -106,7 +94,7 @@ TEST(MotionCommands, FeaturesRejectBadInputNamingTheFile) {
 
 TEST(MotionCommands, BvhMatchesSkeletonReferenceAt20Fps) {
   const std::string out = testing::TestDir() + "/walk.npy";
-  const Result r = Comand(
+  const CommandResult r = Comand(
       "bvh --in " +
       testing::SharedPath(
           "data/bandai/dataset-1/data/dataset-1_walk_normal_001.bvh.gz") +
@@ -130,7 +118,7 @@ TEST(MotionCommands, BvhRejectsMalformedFile) {
   const std::string dir = testing::TestDir();
   std::ofstream(dir + "/bad.bvh")
       << "HIERARCHY\nROOT Hips\n{\n  OFFSET 0 0 0\n  CHANNELS 1 Qrotation\n}\n";
-  const Result r =
+  const CommandResult r =
       Comand("bvh --in " + dir + "/bad.bvh --out " + dir + "/o.npy");
   EXPECT_NE(r.status, 0);
   EXPECT_NE(r.output.find(dir + "/bad.bvh:5"), std::string::npos) << r.output;

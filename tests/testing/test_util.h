@@ -2,6 +2,7 @@
 // Helpers shared by every test binary (target comand_testing).
 
 #include <string>
+#include <vector>
 
 namespace comand::testing {
 
@@ -16,5 +17,18 @@ std::string SharedPath(const std::string& relative);
 // Path of the source tree / build tree (compile-time constants).
 std::string SourceDir();
 std::string BinaryDir();
+
+// The exit status and the output (stdout and stderr together) of
+// `<build>/comand ARGS` run through the shell.
+struct CommandResult {
+  int status = -1;  // exit status; -1 when killed by a signal
+  std::string output;
+};
+CommandResult RunComand(const std::string& args);
+
+// Runs `argv` (argv[0] is the program path). With kill_after_ms >= 0 it is
+// sent SIGKILL after that many milliseconds. Returns true when the process
+// exited normally with status 0.
+bool RunProcess(const std::vector<std::string>& argv, int kill_after_ms = -1);
 
 }  // namespace comand::testing
