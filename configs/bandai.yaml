@@ -17,3 +17,13 @@ ingest:
 
 windows:
   train_stride: 5         # frames between training-window centres (1 in the paper; 5 on CPU)
+
+pae:                      # Periodic Autoencoder (models.md §1, §7 "small")
+  hidden_channels: 22
+  latent_channels: 8
+  window_length: 41
+  batch_size: 32
+  steps: 6000
+  lr: 1.0e-3
+  lr_min: 1.0e-7
+  weight_decay: 1.0e-4

@@ -19,3 +19,13 @@ ingest:
 
 windows:
   train_stride: 5         # frames between training-window centres (1 in the paper; 5 on CPU)
+
+pae:                      # Periodic Autoencoder (models.md §1, §7 "small")
+  hidden_channels: 22
+  latent_channels: 8      # latent [A, F, B] is 24-d
+  window_length: 41       # 2 s at 20 fps + 1
+  batch_size: 32
+  steps: 3000             # fixed budget on CPU (the paper: 10 epochs)
+  lr: 1.0e-3              # cosine to lr_min
+  lr_min: 1.0e-7
+  weight_decay: 1.0e-4

@@ -13,3 +13,13 @@ ingest:
 
 windows:
   train_stride: 1         # one training window per frame, as the reference
+
+pae:                      # the paper / reference sizes (models.md §1.3, §7)
+  hidden_channels: 22
+  latent_channels: 8
+  window_length: 41
+  batch_size: 32
+  epochs: 10
+  lr: 1.0e-4
+  lr_min: 1.0e-7
+  weight_decay: 1.0e-4

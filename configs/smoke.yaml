@@ -14,3 +14,11 @@ ingest:
 
 windows:
   train_stride: 5         # frames between training-window centres (1 in the paper; 5 on CPU)
+
+pae:                      # tiny (models.md §7 "smoke"): 47,163 parameters
+  hidden_channels: 8
+  latent_channels: 4
+  window_length: 41
+  batch_size: 32
+  steps: 300
+  lr: 1.0e-3

@@ -2,10 +2,10 @@
 # the on-demand torch loader and the subcommands; main.cc -> `comand`.
 comand_add_library(NAME comand_pipeline
   SRCS
-    checkpoint.cc
     registry.cc
     runner.cc
     torch_loader.cc
+    torch_stage.cc
   PUBLIC_DEPS
     comand_core
   PRIVATE_DEPS

@@ -6,7 +6,9 @@
 #include <glog/logging.h>
 
 #include "pipeline/core/error.h"
+#include "pipeline/torch_stage.h"
 #include "stages/ingest/ingest_stage.h"
+#include "stages/pae/pae_options.h"
 #include "stages/windows/windows_stage.h"
 
 namespace comand {
@@ -73,18 +75,36 @@ StageEntry Planned(const char* name,
   return {name, std::move(inputs), torch, issue, nullptr};
 }
 
+// The resolved `pae` options: both torch stages of the manifold depend on them.
+Json PaeParams(const Config& c) {
+  const stages::PaeOptions o = stages::ReadPaeOptions(c.Section("pae"));
+  return {{"hidden_channels", o.hidden_channels},
+          {"latent_channels", o.latent_channels},
+          {"window_length", o.window_length},
+          {"window_seconds", o.window_seconds},
+          {"batch_size", o.batch_size},
+          {"epochs", o.epochs},
+          {"steps", o.steps},
+          {"lr", o.lr},
+          {"lr_min", o.lr_min},
+          {"weight_decay", o.weight_decay}};
+}
+
 }  // namespace
 
 Registry DefaultRegistry() {
   std::vector<StageEntry> e;
   e.push_back(Built("ingest", {}, stages::MakeIngestStage));
   e.push_back(Built("windows", {"ingest"}, stages::MakeWindowsStage));
+  e.push_back(Built("pae", {"ingest", "windows"}, [](const Config& c) {
+    return MakeTorchStage(
+        "pae", PaeParams(c), stages::kPaeCodeVersion, true, c);
+  }));
   e.push_back(
-      Planned("pae", {"ingest", "windows"}, true, "issue #4 (PAE, latents)"));
-  e.push_back(Planned("latents",
-                      {"ingest", "windows", "pae"},
-                      true,
-                      "issue #4 (PAE, latents)"));
+      Built("latents", {"ingest", "windows", "pae"}, [](const Config& c) {
+        return MakeTorchStage(
+            "latents", PaeParams(c), stages::kLatentsCodeVersion, false, c);
+      }));
   e.push_back(Planned(
       "clusters", {"ingest", "latents"}, false, "issue #5 (action clusters)"));
   e.push_back(

@@ -7,7 +7,7 @@
 
 #include <glog/logging.h>
 
-#include "pipeline/checkpoint.h"
+#include "pipeline/core/checkpoint.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/file_util.h"
 #include "pipeline/core/json_io.h"

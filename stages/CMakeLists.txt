@@ -10,6 +10,7 @@ comand_add_library(NAME comand_stages
     ingest/motion_store.cc
     ingest/splits.cc
     ingest/synthetic_source.cc
+    pae/pae_options.cc
     windows/windows.cc
     windows/windows_stage.cc
   PUBLIC_DEPS

@@ -1,6 +1,7 @@
 # comand_core: errors, file and array I/O, config, logging, parallel loops.
 comand_add_library(NAME comand_core
   SRCS
+    checkpoint.cc
     config.cc
     error.cc
     file_util.cc

@@ -13,9 +13,15 @@ target_precompile_headers(comand_torch_pch PRIVATE
 
 comand_add_library(NAME comand_torch
   SRCS
+    latents_stage.cc
+    pae_data.cc
+    pae_model.cc
+    pae_stage.cc
+    pae_train.cc
     torch_runtime.cc
   PUBLIC_DEPS
     comand_core
+    comand_stages
     torch
     OpenMP::OpenMP_CXX
 )

@@ -6,6 +6,7 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/torch_plugin_api.h"
+#include "stages/torch/pae_stage.h"
 #include "stages/torch/torch_runtime.h"
 
 namespace comand {
@@ -26,11 +27,26 @@ std::string Configure(int threads, const std::string& device) {
 int NumThreads() { return at::get_num_threads(); }
 bool CudaAvailable() { return torch::cuda::is_available(); }
 
+StageReport RunStage(const std::string& name, const RunContext& context) {
+  try {
+    if (name == "pae") return torch_stages::RunPaeStage(context);
+    if (name == "latents") return torch_stages::RunLatentsStage(context);
+  } catch (const c10::Error& e) {
+    // A libtorch error inside a stage: report it as an input problem of the
+    // stage (shapes and files come from the run), without the C++ backtrace.
+    throw InputError(context.stage_dir.string(),
+                     name,
+                     std::string("libtorch: ") + e.what_without_backtrace());
+  }
+  throw NotAvailableError("the torch plugin has no stage '" + name + "'");
+}
+
 const TorchPluginApi kApi = {kTorchPluginAbiVersion,
                              &LibtorchVersion,
                              &Configure,
                              &NumThreads,
-                             &CudaAvailable};
+                             &CudaAvailable,
+                             &RunStage};
 
 }  // namespace
 }  // namespace comand

@@ -3,6 +3,7 @@
 #include "pipeline/core/error.h"
 #include "pipeline/core/hdf5_io.h"
 #include "stages/ingest/motion_store.h"
+#include "stages/pae/pae_options.h"
 #include "stages/windows/windows.h"
 
 namespace comand::stages {
@@ -68,26 +69,19 @@ class WindowsStage : public Stage {
 
 }  // namespace
 
-void WindowsOptions::Check(const ConfigNode& windows,
-                           const ConfigNode& pae) const {
+void WindowsOptions::Check(const ConfigNode& windows) const {
   CheckGt(windows, "train_stride", train_stride, 0);
-  CheckGe(pae, "window_length", window_length, 3);
-  if (window_length % 2 == 0) {
-    throw InputError(
-        pae.SourceOf("window_length"),
-        pae.KeyPath("window_length"),
-        "must be odd (a centred window), got " + std::to_string(window_length));
-  }
 }
 
 WindowsOptions ReadWindowsOptions(const Config& config) {
   const ConfigNode windows = config.Section("windows");
-  const ConfigNode pae = config.Section("pae");
   WindowsOptions o;
   windows.Read("train_stride", &o.train_stride);
   windows.RejectUnknownKeys({"train_stride"});
-  pae.Read("window_length", &o.window_length);
-  o.Check(windows, pae);
+  o.Check(windows);
+  // The window length is the PAE's: read (and checked) with its options.
+  o.window_length =
+      static_cast<int>(ReadPaeOptions(config.Section("pae")).window_length);
   return o;
 }
 

@@ -16,7 +16,7 @@ namespace comand::stages {
 struct WindowsOptions {
   int train_stride = 1;    // frames between training-window centres (5 on CPU)
   int window_length = 41;  // pae.window_length: Tw, odd (2 s at 20 fps + 1)
-  void Check(const ConfigNode& windows, const ConfigNode& pae) const;
+  void Check(const ConfigNode& windows) const;
 };
 WindowsOptions ReadWindowsOptions(const Config& config);
 

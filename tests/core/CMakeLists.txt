@@ -1,5 +1,6 @@
 comand_add_test(NAME comand_core_tests LABEL core
   SRCS
+    checkpoint_test.cc
     config_test.cc
     file_util_test.cc
     hdf5_io_test.cc

@@ -6,7 +6,6 @@ target_link_libraries(comand_fake_pipeline PRIVATE comand_fake_stages)
 
 comand_add_test(NAME comand_pipeline_tests LABEL pipeline
   SRCS
-    checkpoint_test.cc
     command_test.cc
     kill_resume_test.cc
     motion_command_test.cc

@@ -5,7 +5,7 @@
 #include <fstream>
 #include <thread>
 
-#include "pipeline/checkpoint.h"
+#include "pipeline/core/checkpoint.h"
 #include "pipeline/core/file_util.h"
 #include "pipeline/core/hdf5_io.h"
 

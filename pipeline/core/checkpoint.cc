@@ -1,4 +1,4 @@
-#include "pipeline/checkpoint.h"
+#include "pipeline/core/checkpoint.h"
 
 #include <cstdio>
 

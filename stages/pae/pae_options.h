@@ -1,0 +1,45 @@
+#pragma once
+// Options of the PAE (config section `pae`, models.md §1, §7). They live
+// outside stages/torch so that `comand status` and config validation never
+// load libtorch; the torch stages read the same struct.
+
+#include <cstdint>
+#include <string>
+
+#include "pipeline/core/config.h"
+
+namespace comand::stages {
+
+struct PaeOptions {
+  int64_t input_channels =
+      67;  // D: the motion feature x~ (models.md §0); from the data, not a key
+  int64_t hidden_channels =
+      22;  // H: encoder/decoder width (D / 3 in the reference)
+  int64_t latent_channels =
+      8;  // C: phase channels; the latent [A, F, B] is 3C wide
+  int64_t window_length =
+      41;  // Tw, odd: 2 s at 20 fps + 1 (also the windows stage's window)
+  double window_seconds =
+      2.0;  // (Tw - 1) / 20 fps, not a key: t spans +-window_seconds/2,
+            // FFT bins f_k = k / window_seconds Hz
+  int64_t batch_size = 32;  // windows per step
+  int64_t epochs = 10;      // budget in epochs (one cosine period)
+  int64_t steps = 0;        // > 0: budget in steps, overrides epochs
+  double lr = 1e-4;  // peak learning rate (cosine to lr_min, models.md §1.3)
+  double lr_min = 1e-7;        // learning rate at the end of the period
+  double weight_decay = 1e-4;  // base of the normalised multiplicative decay
+
+  // Throws InputError naming the config line and `pae.<key>` of the first bad
+  // field: sizes > 0, window_length odd, lr > 0, 0 <= lr_min <= lr,
+  // weight_decay >= 0, steps >= 0, epochs > 0 unless steps > 0.
+  void Check(const ConfigNode& node) const;
+};
+
+// Reads the `pae` section (absent keys keep their defaults) and checks it.
+PaeOptions ReadPaeOptions(const ConfigNode& node);
+
+// Bump when the PAE training or latent extraction changes.
+constexpr const char* kPaeCodeVersion = "1";
+constexpr const char* kLatentsCodeVersion = "1";
+
+}  // namespace comand::stages

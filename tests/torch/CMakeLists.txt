@@ -1,0 +1,10 @@
+# comand_torch_tests: the libtorch stages (style.md §12); reuses the torch PCH.
+comand_add_test(NAME comand_torch_tests LABEL torch
+  SRCS
+    pae_model_test.cc
+    pae_train_test.cc
+  DEPS comand_torch)
+# REUSE_FROM needs the PCH owner's flags, -fPIC included (style.md §13);
+# the POSITION_INDEPENDENT_CODE property would give an executable -fPIE.
+target_compile_options(comand_torch_tests PRIVATE -fPIC)
+target_precompile_headers(comand_torch_tests REUSE_FROM comand_torch_pch)
