@@ -12,7 +12,7 @@ packages=(
   libeigen3-dev libgtest-dev libgmock-dev libgoogle-glog-dev libgflags-dev
   libyaml-cpp-dev nlohmann-json3-dev libcli11-dev zlib1g-dev
   libopenblas0-openmp libopenblas-openmp-dev libcairo2-dev
-  python3-torch python3-numpy python3-scipy python3-sklearn python3-h5py
+  python3-torch python3-numpy python3-scipy python3-sklearn python3-h5py python3-matplotlib
   clang-14 libclang-rt-14-dev
 )
 

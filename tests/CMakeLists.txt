@@ -6,6 +6,11 @@ target_compile_definitions(comand_testing PRIVATE
   COMAND_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
   COMAND_BINARY_DIR="${PROJECT_BINARY_DIR}")
 
+# Test data made by the tests themselves (a HumanML3D-layout folder).
+add_library(comand_testing_data STATIC testing/humanml3d_folder.cc)
+target_include_directories(comand_testing_data PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(comand_testing_data PUBLIC comand_synth comand_motion)
+
 # Each module's tests live in their own folder with their own CMakeLists.
 foreach(module core motion mocap text pipeline stages synth torch)
   # The libtorch tests exist only when the torch stages are built.

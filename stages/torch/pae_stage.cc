@@ -45,6 +45,43 @@ double EvalLoss(PeriodicAutoencoder model,
   return sum / static_cast<double>(elements);
 }
 
+// Mean joint-position error (mm) of the reconstruction in joint space: the
+// RIC dims 4..66 (21 root-relative joints, models.md §0) denormalised with the
+// store's Std, per joint the Euclidean error, averaged over joints, frames and
+// the windows `indices`.
+double JointErrorMm(PeriodicAutoencoder model,
+                    const PaeData& data,
+                    const stages::WindowSet& set,
+                    const std::vector<int64_t>& indices,
+                    torch::Device device) {
+  if (indices.empty()) return std::nan("");
+  torch::NoGradGuard no_grad;
+  model->eval();
+  const Eigen::VectorXf ric_std = data.store.std.segment(4, 63);
+  const torch::Tensor scale =
+      torch::from_blob(
+          const_cast<float*>(ric_std.data()), {1, 63, 1}, torch::kFloat32)
+          .clone()
+          .to(device);
+  double sum = 0;
+  int64_t count = 0;
+  for (size_t b = 0; b < indices.size(); b += kEvalBatch) {
+    const std::vector<int64_t> chunk(
+        indices.begin() + b,
+        indices.begin() + std::min(indices.size(), b + kEvalBatch));
+    const torch::Tensor x = data.Gather(set, chunk, device);
+    const torch::Tensor diff =
+        (model->forward(x).reconstruction - x).slice(1, 4, 67) *
+        scale;  // metres
+    const torch::Tensor per_joint =
+        diff.reshape({x.size(0), 21, 3, x.size(2)}).pow(2).sum(2).sqrt();
+    sum += per_joint.sum().item<double>();
+    count += per_joint.numel();
+  }
+  model->train();
+  return 1000.0 * sum / static_cast<double>(count);
+}
+
 // Latent windows of the validation motions.
 std::vector<int64_t> ValidationWindows(const PaeData& data) {
   std::vector<int64_t> out;
@@ -91,6 +128,7 @@ StageReport RunPaeStage(const RunContext& ctx) {
                      "windows",
                      "no training windows (is the train split empty?)");
   const std::vector<int64_t> val = ValidationWindows(data);
+  if (val.empty()) LOG(WARNING) << "pae: no validation motions; the last epoch is kept and val_loss is null";
 
   torch::manual_seed(ctx.seed);
   PeriodicAutoencoder model(options);
@@ -158,13 +196,18 @@ StageReport RunPaeStage(const RunContext& ctx) {
 
   torch::load(model, best_path.string());
   SaveModel(model, ctx.stage_dir / "model.pt");
+  const double joint_error_mm =
+      JointErrorMm(model, data, data.latent, val, device);
+  LOG(INFO) << "pae: kept epoch " << history.best_epoch
+            << ", validation joint error " << joint_error_mm << " mm";
   const Json& last = history.epochs.back();
   Json train = {{"epochs", history.epochs},
                 {"kept_epoch", history.best_epoch},
                 {"parameters", parameters},
                 {"train_windows", num_train},
                 {"val_windows", val.size()},
-                {"steps", trainer.TotalSteps()}};
+                {"steps", trainer.TotalSteps()},
+                {"val_joint_error_mm", joint_error_mm}};
   WriteJson((ctx.stage_dir / "train.json").string(), train);
 
   StageReport report;
@@ -173,6 +216,7 @@ StageReport RunPaeStage(const RunContext& ctx) {
   report.summary = {{"final_train_loss", last["train_loss"]},
                     {"final_val_loss", last["val_loss"]},
                     {"kept_epoch", history.best_epoch},
+                    {"val_joint_error_mm", joint_error_mm},
                     {"parameters", parameters},
                     {"train_windows", num_train}};
   const int64_t ran = trainer.TotalSteps() - resumed_at;

@@ -8,10 +8,14 @@ comand_add_test(NAME comand_pipeline_tests LABEL pipeline
   SRCS
     command_test.cc
     kill_resume_test.cc
+    manifold_test.cc
     motion_command_test.cc
     runner_test.cc
-  DEPS comand_fake_stages)
+  DEPS comand_fake_stages comand_stages comand_testing_data)
 add_dependencies(comand_pipeline_tests comand comand_fake_pipeline)
+if(TARGET comand_torch_plugin)
+  add_dependencies(comand_pipeline_tests comand_torch_plugin)
+endif()
 
 # Timing test: its own binary, run alone (RUN_SERIAL), so that parallel
 # tests do not share the cores while it measures.

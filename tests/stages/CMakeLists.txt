@@ -3,4 +3,4 @@ comand_add_test(NAME comand_stages_tests LABEL stages
     ingest_test.cc
     splits_test.cc
     windows_test.cc
-  DEPS comand_stages comand_pipeline)
+  DEPS comand_stages comand_pipeline comand_testing_data)

@@ -15,6 +15,7 @@
 #include "pipeline/registry.h"
 #include "pipeline/runner.h"
 #include "stages/ingest/motion_store.h"
+#include "tests/testing/humanml3d_folder.h"
 #include "tests/testing/test_util.h"
 
 namespace comand::stages {
@@ -91,59 +92,9 @@ class IngestHumanMl3d : public ::testing::Test {
   void SetUp() override {
     base_ = testing::TestDir();
     root_ = base_ + "/HumanML3D";
-    for (const char* d : {"new_joint_vecs", "new_joints", "texts"})
-      fs::create_directories(root_ + "/" + d);
-    synth::SynthOptions o;
-    o.min_seconds = 3.0;
-    o.max_seconds = 8.0;
-    std::vector<std::string> train, val, test;
-    for (int i = 0; i < 12; ++i) {
-      const synth::SynthMotion m =
-          synth::GenerateOne(synth::AllActions()[i], 100 + i, o);
-      const RowMatrixXf f = motion::ExtractFeatures(m.joints);
-      char name[16];
-      std::snprintf(name, sizeof(name), "%06d", i);
-      WriteNpyF32(root_ + "/new_joint_vecs/" + name + ".npy",
-                  {f.rows(), 263},
-                  f.data());
-      std::ofstream t(root_ + "/texts/" + name + ".txt");
-      t << m.captions[0].text << "#" << m.captions[0].JoinedTokens()
-        << "#0.0#0.0\n";
-      if (i == 0)
-        t << "a person walks.#a/DET person/NOUN walk/VERB#0.0#2.5\n";  // sub-caption,
-                                                                       // 50
-                                                                       // frames
-      if (i == 1)
-        t << "too short.#too/ADV short/ADJ#0.0#1.0\n";  // 20 frames: dropped
-      if (i == 2) t << "broken line without fields\n";  // malformed: reported
-      (i < 8 ? train : i < 10 ? val : test).push_back(name);
-    }
-    // Broken inputs, each skipped and counted.
-    std::vector<float> nan(50 * 263, std::numeric_limits<float>::quiet_NaN());
-    WriteNpyF32(root_ + "/new_joint_vecs/bad_nan.npy", {50, 263}, nan.data());
-    std::vector<float> shape(50 * 7, 0.f);
-    WriteNpyF32(root_ + "/new_joint_vecs/bad_shape.npy", {50, 7}, shape.data());
-    const std::string good = ReadFile(root_ + "/new_joint_vecs/000000.npy");
-    std::ofstream(root_ + "/new_joint_vecs/bad_cut.npy", std::ios::binary)
-        << good.substr(0, good.size() / 2);
-    std::vector<float> shortf(30 * 263, 0.1f);
-    WriteNpyF32(
-        root_ + "/new_joint_vecs/bad_short.npy", {30, 263}, shortf.data());
-    for (const char* b : {"bad_nan", "bad_shape", "bad_cut", "bad_short"}) {
-      std::ofstream(root_ + "/texts/" + std::string(b) + ".txt")
-          << "x.#x/NOUN#0.0#0.0\n";
-      test.push_back(b);
-    }
-    auto write = [&](const char* file, const std::vector<std::string>& names) {
-      std::ofstream out(root_ + "/" + file);
-      for (const auto& n : names) out << n << "\n";
-    };
-    write("train.txt", train);
-    write("val.txt", val);
-    write("test.txt", test);
-    std::vector<float> mean(263, 0.f), std_(263, 1.f);
-    WriteNpyF32(root_ + "/Mean.npy", {263}, mean.data());
-    WriteNpyF32(root_ + "/Std.npy", {263}, std_.data());
+    testing::HumanMl3dFolderOptions o;
+    o.broken_inputs = true;
+    testing::WriteHumanMl3dFolder(root_, o);
   }
   std::string base_, root_;
 };
