@@ -128,7 +128,9 @@ StageReport RunPaeStage(const RunContext& ctx) {
                      "windows",
                      "no training windows (is the train split empty?)");
   const std::vector<int64_t> val = ValidationWindows(data);
-  if (val.empty()) LOG(WARNING) << "pae: no validation motions; the last epoch is kept and val_loss is null";
+  if (val.empty())
+    LOG(WARNING) << "pae: no validation motions; the last epoch is kept and "
+                    "val_loss is null";
 
   torch::manual_seed(ctx.seed);
   PeriodicAutoencoder model(options);
