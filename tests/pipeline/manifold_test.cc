@@ -102,19 +102,32 @@ TEST(Manifold, KilledTrainingResumesToIdenticalModelAndLatents) {
                                    "--until",
                                    "latents"};
   for (const auto& s : sets) argv.insert(argv.end(), {"--set", s});
-  // Kill inside training (ingest + windows take ~0.3 s, 400 steps ~1 s).
+  // One kill at a random point, then kills right after the first and the
+  // second checkpoint of the training: each rerun resumes from there.
   std::mt19937 rng(3);
-  bool resumed = false;
-  for (int k = 0; k < 4; ++k) {
-    testing::RunProcess(argv,
-                        std::uniform_int_distribution<int>(400, 1200)(rng));
-    if (fs::exists(dir + "/killed/pae/checkpoints/state.json") &&
-        ReadJson(dir + "/killed/pae/checkpoints/state.json").contains("step")) {
-      resumed = true;
-    }
+  testing::RunProcess(argv, std::uniform_int_distribution<int>(100, 600)(rng));
+  const std::string state = dir + "/killed/pae/checkpoints/state.json";
+  int resumed = 0;
+  int64_t last_step =
+      -1;  // each kill waits for a checkpoint newer than the last one
+  for (int k = 0; k < 2; ++k) {
+    const bool killed = testing::RunProcessKilledWhen(argv, [&] {
+      if (!fs::exists(state)) return false;
+      try {
+        const Json j = ReadJson(state);
+        if (!j.contains("step") || j["step"].get<int64_t>() <= last_step)
+          return false;
+        last_step = j["step"].get<int64_t>();
+        return true;
+      } catch (const std::exception&) {
+        return false;  // state.json is replaced atomically; a read can still
+                       // race a rename
+      }
+    });
+    resumed += killed;
   }
   ASSERT_TRUE(testing::RunProcess(argv));
-  EXPECT_TRUE(resumed) << "no kill landed after a checkpoint";
+  EXPECT_EQ(resumed, 2) << "the kills did not land inside training";
   const Json got = {ReadJson(dir + "/killed/pae/stage.json")["outputs"],
                     ReadJson(dir + "/killed/latents/stage.json")["outputs"]};
   EXPECT_EQ(got, expected);

@@ -71,4 +71,26 @@ bool RunProcess(const std::vector<std::string>& argv, int kill_after_ms) {
   return WIFEXITED(status) && WEXITSTATUS(status) == 0;
 }
 
+bool RunProcessKilledWhen(const std::vector<std::string>& argv,
+                          const std::function<bool()>& kill_when) {
+  std::vector<char*> args;
+  for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
+  args.push_back(nullptr);
+  const pid_t pid = fork();
+  if (pid == 0) {
+    execv(args[0], args.data());
+    _exit(127);
+  }
+  int status = 0;
+  while (waitpid(pid, &status, WNOHANG) == 0) {
+    if (kill_when()) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &status, 0);
+      return true;
+    }
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return false;
+}
+
 }  // namespace comand::testing

@@ -1,6 +1,7 @@
 #pragma once
 // Helpers shared by every test binary (target comand_testing).
 
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -30,5 +31,11 @@ CommandResult RunComand(const std::string& args);
 // sent SIGKILL after that many milliseconds. Returns true when the process
 // exited normally with status 0.
 bool RunProcess(const std::vector<std::string>& argv, int kill_after_ms = -1);
+
+// Runs `argv` and sends it SIGKILL as soon as `kill_when()` returns true
+// (polled every 5 ms). Returns true when the process was killed that way,
+// false when it ended by itself first.
+bool RunProcessKilledWhen(const std::vector<std::string>& argv,
+                          const std::function<bool()>& kill_when);
 
 }  // namespace comand::testing
