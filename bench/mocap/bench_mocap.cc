@@ -77,9 +77,11 @@ std::string WithThousands(int64_t value) {
 void PrintRow(const std::string& what, double seconds, int64_t frames) {
   char time[32];
   std::snprintf(time, sizeof(time), "%.2f s", seconds);
-  std::cout << "| mocap | " << what << " | " << time << " | "
+  // Columns of scripts/bench.sh: suite, measurement, ours, reference, ratio.
+  // There is no reference loader to run here, so the rate stands in its place.
+  std::cout << "| mocap | " << what << " | " << time << " ("
             << WithThousands(static_cast<int64_t>(frames / seconds))
-            << " frames/s |" << std::endl;
+            << " frames/s) | no reference | |" << std::endl;
 }
 
 // The benchmark proper; main() reports what it throws.
@@ -104,7 +106,6 @@ int Run(int argc, char** argv) {
     frames += parsed[i].NumFrames();
   }
   const std::string count = std::to_string(n);
-  std::cout << "| module | what | time | rate |\n| --- | --- | --- | --- |\n";
   for (int threads : {1, 2}) {
     const double t = Time(n, threads, kRepeats, [&](int i) {
       comand::mocap::LoadBvhAsHumanMl3dJoints(clips[i], options);
