@@ -43,10 +43,13 @@ format:
 format-check:
 	@clang-format --dry-run --Werror $(SOURCES) && echo "format-check: $(words $(SOURCES)) files clean"
 
-tidy: $(BUILD)/CMakeCache.txt
-	clang-tidy -p $(BUILD) --quiet \
+# clang-tidy cannot read gcc's precompiled headers: it uses a configure-only
+# tree without them (build-tidy/compile_commands.json).
+tidy:
+	cmake -S . -B build-tidy -DCMAKE_BUILD_TYPE=Release -DCMAKE_DISABLE_PRECOMPILE_HEADERS=ON $(CMAKE_FLAGS) > /dev/null
+	clang-tidy -p build-tidy --quiet \
 	  --checks='-*,bugprone-*,performance-*,-bugprone-easily-swappable-parameters,-bugprone-narrowing-conversions' \
-	  $(filter %.cc,$(SOURCES))
+	  $(filter-out cmake/%,$(filter %.cc,$(SOURCES)))
 
 test-asan:
 	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCOMAND_SANITIZE=ON -DCOMAND_WITH_TORCH=OFF
@@ -54,4 +57,4 @@ test-asan:
 	cd build-asan && ctest --output-on-failure -j$(JOBS) -LE torch
 
 clean:
-	rm -rf $(BUILD) build-asan
+	rm -rf $(BUILD) build-asan build-tidy

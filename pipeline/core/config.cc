@@ -97,11 +97,11 @@ bool ParseScalar(const YAML::Node& node, T* out) {
 
 }  // namespace
 
-ConfigNode::ConfigNode(YAML::Node node,
+ConfigNode::ConfigNode(const YAML::Node& node,
                        std::string file,
                        std::string path,
                        std::shared_ptr<const OverrideSources> overrides)
-    : node_(std::move(node)),
+    : node_(node),
       file_(std::move(file)),
       path_(std::move(path)),
       overrides_(std::move(overrides)) {}

@@ -25,7 +25,7 @@ using OverrideSources = std::map<std::string, std::string>;
 // A YAML mapping node with its file, its dotted path and the override map.
 class ConfigNode {
  public:
-  ConfigNode(YAML::Node node,
+  ConfigNode(const YAML::Node& node,
              std::string file,
              std::string path,
              std::shared_ptr<const OverrideSources> overrides);
