@@ -31,8 +31,11 @@ vectors: build
 run: deps build vectors
 	$(BUILD)/comand run $(CONFIG)
 
+# Passive OpenMP waiting: ctest runs JOBS tests at once, each with its own
+# thread team, and spinning teams on an oversubscribed machine starve each
+# other (a 6 ms training step was seen taking 0.5 s).
 test: deps build vectors format-check
-	cd $(BUILD) && ctest --output-on-failure -j$(JOBS) --timeout 900
+	cd $(BUILD) && OMP_WAIT_POLICY=PASSIVE ctest --output-on-failure -j$(JOBS) --timeout 900
 
 bench: deps build
 	@bash scripts/bench.sh $(BUILD)

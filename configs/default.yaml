@@ -29,3 +29,12 @@ pae:                      # Periodic Autoencoder (models.md §1, §7 "small")
   lr: 1.0e-3              # cosine to lr_min
   lr_min: 1.0e-7
   weight_decay: 1.0e-4
+
+clusters:                 # k-means on [A, F, B] (models.md §6), the paper's K
+  k: 30
+  n_init: 10
+  features: afb           # afb | afb_phase | pca_raw | mean_std
+  subset: auto            # all for BVH and synthetic; paper_2to4s for HumanML3D
+  ablation: true
+  perplexity: 30
+  tsne_iterations: 1000

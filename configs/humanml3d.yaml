@@ -23,3 +23,9 @@ pae:                      # the paper / reference sizes (models.md §1.3, §7)
   lr: 1.0e-4
   lr_min: 1.0e-7
   weight_decay: 1.0e-4
+
+clusters:                 # the paper: K = 30 on the 2-4 s clips
+  k: 30
+  n_init: 10
+  features: afb
+  subset: paper_2to4s

@@ -22,3 +22,8 @@ pae:                      # tiny (models.md §7 "smoke"): 47,163 parameters
   batch_size: 32
   steps: 300
   lr: 1.0e-3
+
+clusters:                 # k-means on [A, F, B] (models.md §6)
+  k: 12                   # 12 synthetic actions
+  n_init: 4
+  tsne_iterations: 400

@@ -7,6 +7,7 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/torch_stage.h"
+#include "stages/clusters/clusters_stage.h"
 #include "stages/ingest/ingest_stage.h"
 #include "stages/pae/pae_options.h"
 #include "stages/windows/windows_stage.h"
@@ -105,8 +106,8 @@ Registry DefaultRegistry() {
         return MakeTorchStage(
             "latents", PaeParams(c), stages::kLatentsCodeVersion, false, c);
       }));
-  e.push_back(Planned(
-      "clusters", {"ingest", "latents"}, false, "issue #5 (action clusters)"));
+  e.push_back(
+      Built("clusters", {"ingest", "latents"}, clusters::MakeClustersStage));
   e.push_back(
       Planned("l2m", {"ingest", "latents"}, true, "issue #8 (synthesis)"));
   e.push_back(

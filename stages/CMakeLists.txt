@@ -2,6 +2,8 @@
 # in stages/torch.
 comand_add_library(NAME comand_stages
   SRCS
+    clusters/cluster_naming.cc
+    clusters/clusters_stage.cc
     ingest/bvh_source.cc
     ingest/humanml3d_source.cc
     ingest/ingest_options.cc
@@ -15,6 +17,8 @@ comand_add_library(NAME comand_stages
     windows/windows_stage.cc
   PUBLIC_DEPS
     comand_core
+    comand_clusters
+    comand_tsne
     comand_motion
     comand_mocap
     comand_synth

@@ -4,9 +4,11 @@
 #include <cmath>
 #include <filesystem>
 #include <random>
+#include <set>
 
 #include <gtest/gtest.h>
 
+#include "pipeline/core/file_util.h"
 #include "pipeline/core/hdf5_io.h"
 #include "pipeline/core/json_io.h"
 #include "stages/ingest/motion_store.h"
@@ -199,6 +201,39 @@ TEST(Manifold, WalkingFrequencyFollowsTheGaitCycle) {
       100 * step,
       rows.size());
   EXPECT_GE(cycle, 0.8);
+}
+
+TEST(Clusters, SmokeReportTableAndPictures) {
+  const std::string work = testing::TestDir();
+  const auto r =
+      testing::RunComand("-q run " + Smoke() + " --workdir " + work +
+                         " --until clusters --set "
+                         "ingest.synthetic.num_motions=72 --set pae.steps=150");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Json j = ReadJson(work + "/clusters/report.json");
+  EXPECT_EQ(j["k"], 12);
+  ASSERT_EQ(j["clusters"].size(), 12u);
+  int64_t total = 0;
+  std::set<std::string> names;
+  for (const Json& c : j["clusters"]) {
+    total += c["size"].get<int64_t>();
+    EXPECT_TRUE(names.insert(c["name"].get<std::string>()).second)
+        << "duplicate name " << c["name"];
+    EXPECT_LE(c["top_words"].size(), 5u);
+  }
+  EXPECT_EQ(total, j["n_windows"].get<int64_t>());
+  EXPECT_EQ(j["label"], "action");
+  for (const char* key : {"nmi", "ari", "purity"}) {
+    EXPECT_GT(j[key].get<double>(), 0.2)
+        << key;  // far above chance for 12 actions
+    EXPECT_LE(j[key].get<double>(), 1.0) << key;
+  }
+  ASSERT_EQ(j["ablation"].size(), 4u);
+  Hdf5Reader h(work + "/clusters/clusters.h5");
+  EXPECT_EQ(h.Shape("/assignment")[0], j["n_windows"].get<int64_t>());
+  EXPECT_EQ(h.Shape("/centroids"), (std::vector<int64_t>{12, 12}));
+  const std::string png = ReadFile(work + "/clusters/tsne.png");
+  EXPECT_EQ(png.substr(1, 3), "PNG");
 }
 
 }  // namespace

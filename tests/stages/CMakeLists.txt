@@ -1,5 +1,6 @@
 comand_add_test(NAME comand_stages_tests LABEL stages
   SRCS
+    cluster_naming_test.cc
     ingest_test.cc
     splits_test.cc
     windows_test.cc

@@ -1,0 +1,155 @@
+#include "stages/clusters/cluster_naming.h"
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <set>
+#include <sstream>
+
+namespace comand::clusters {
+namespace {
+
+// Words that say nothing about the action.
+const std::set<std::string> kStopWords = {
+    "person", "man",     "woman",    "someone", "somebody", "human", "figure",
+    "people", "guy",     "lady",     "one",     "a",        "an",    "the",
+    "and",    "then",    "with",     "his",     "her",      "their", "its",
+    "way",    "manner",  "time",     "while",   "be",       "do",    "go",
+    "start",  "begin",   "continue", "perform", "make",     "take",  "get",
+    "have",   "several", "some"};
+
+// Body parts and objects a name may carry (evaluation.md's Body_VIP and a few
+// objects).
+const std::set<std::string> kBodyParts = {
+    "arm",   "arms",   "hand",  "hands", "leg",  "legs", "foot",  "feet",
+    "head",  "knee",   "knees", "hip",   "hips", "body", "waist", "shoulder",
+    "elbow", "finger", "fist",  "chest", "back", "ball", "chair", "air"};
+
+struct Term {
+  std::string word, pos;
+};
+
+std::vector<Term> Terms(const std::string& tokens) {
+  std::vector<Term> out;
+  std::stringstream ss(tokens);
+  for (std::string tok; ss >> tok;) {
+    const size_t slash = tok.rfind('/');
+    if (slash == std::string::npos || slash == 0) continue;
+    Term t{tok.substr(0, slash), tok.substr(slash + 1)};
+    for (char& c : t.word)
+      c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+    if (kStopWords.count(t.word)) continue;
+    if (t.pos != "VERB" && t.pos != "NOUN" && t.pos != "ADJ" && t.pos != "ADV")
+      continue;
+    out.push_back(t);
+  }
+  return out;
+}
+
+std::string Key(const Term& t) { return t.word + "/" + t.pos; }
+
+}  // namespace
+
+std::vector<ClusterName> NameClusters(
+    const std::vector<int32_t>& assignment,
+    int k,
+    const std::vector<const std::vector<std::string>*>& window_captions) {
+  const size_t n = assignment.size();
+  std::vector<std::map<std::string, double>> in_cluster(
+      k);  // term -> windows containing it
+  std::map<std::string, double> overall;
+  std::vector<double> size(k, 0.0);
+  // Terms of a motion's captions, computed once per distinct caption list.
+  std::map<const std::vector<std::string>*, std::set<std::string>> cache;
+  for (size_t i = 0; i < n; ++i) {
+    const int c = assignment[i];
+    size[c] += 1;
+    auto it = cache.find(window_captions[i]);
+    if (it == cache.end()) {
+      std::set<std::string> terms;
+      for (const std::string& caption : *window_captions[i]) {
+        for (const Term& t : Terms(caption)) terms.insert(Key(t));
+      }
+      it = cache.emplace(window_captions[i], std::move(terms)).first;
+    }
+    for (const std::string& t : it->second) {
+      in_cluster[c][t] += 1;
+      overall[t] += 1;
+    }
+  }
+  std::vector<ClusterName> names(k);
+  std::map<std::string, int> seen;
+  for (int c = 0; c < k; ++c) {
+    ClusterName& out = names[c];
+    if (size[c] == 0) {
+      out.name = "empty";
+      out.mixed = true;
+    } else {
+      std::vector<std::pair<double, std::string>> scored, verbs;
+      for (const auto& [term, count] : in_cluster[c]) {
+        const double pc = count / size[c],
+                     p = overall[term] / static_cast<double>(n);
+        if (term.size() > 5 && term.compare(term.size() - 5, 5, "/VERB") == 0)
+          verbs.push_back({pc, term});
+        if (pc > p) scored.push_back({pc * std::log(pc / p), term});
+      }
+      // Best first; ties broken by the term so the order is deterministic.
+      auto by_score = [](const auto& a, const auto& b) {
+        return a.first != b.first ? a.first > b.first : a.second < b.second;
+      };
+      std::sort(scored.begin(), scored.end(), by_score);
+      std::sort(verbs.begin(), verbs.end(), by_score);
+      auto word_of = [](const std::string& term) {
+        return term.substr(0, term.rfind('/'));
+      };
+      for (size_t i = 0; i < scored.size() && out.top_words.size() < 5; ++i) {
+        // "punch" as a VERB and as a NOUN counts once.
+        const std::string w = word_of(scored[i].second);
+        if (std::find(out.top_words.begin(), out.top_words.end(), w) ==
+            out.top_words.end()) {
+          out.top_words.push_back(w);
+        }
+      }
+      std::string verb;
+      for (const auto& [score, term] : scored) {
+        if (term.size() > 5 && term.compare(term.size() - 5, 5, "/VERB") == 0) {
+          verb = term;
+          break;
+        }
+      }
+      if (verb.empty() && !verbs.empty()) verb = verbs[0].second;
+      const double verb_share =
+          verb.empty() ? 0.0 : in_cluster[c][verb] / size[c];
+      out.mixed = verb_share < 0.5;
+      std::string name =
+          verb.empty() ? (out.top_words.empty() ? "motion" : out.top_words[0])
+                       : word_of(verb);
+      auto share = [&](const std::string& word) {
+        double best = 0;
+        for (const char* pos : {"/ADJ", "/ADV", "/NOUN"}) {
+          const auto it = in_cluster[c].find(word + pos);
+          if (it != in_cluster[c].end())
+            best = std::max(best, it->second / size[c]);
+        }
+        return best;
+      };
+      const double left = share("left"), right = share("right");
+      if (left >= 0.5 && left >= 2 * right) name += " left";
+      if (right >= 0.5 && right >= 2 * left) name += " right";
+      for (const auto& [score, term] : scored) {
+        if (term.size() > 5 && term.compare(term.size() - 5, 5, "/NOUN") == 0 &&
+            kBodyParts.count(word_of(term)) &&
+            in_cluster[c][term] / size[c] >= 0.5) {
+          name += " " + word_of(term);
+          break;
+        }
+      }
+      out.name = name;
+    }
+    const int count = ++seen[out.name];
+    if (count > 1) out.name += "-" + std::to_string(count);
+  }
+  return names;
+}
+
+}  // namespace comand::clusters

@@ -1,0 +1,452 @@
+#include "stages/clusters/clusters_stage.h"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <sstream>
+
+#include <Eigen/Eigenvalues>
+#include <glog/logging.h>
+
+#include "pipeline/core/error.h"
+#include "pipeline/core/file_util.h"
+#include "pipeline/core/hdf5_io.h"
+#include "pipeline/core/json_io.h"
+#include "pipeline/core/npy_io.h"
+#include "stages/clusters/cluster_naming.h"
+#include "stages/clusters/kmeans.h"
+#include "stages/clusters/label_metrics.h"
+#include "stages/ingest/motion_store.h"
+#include "stages/pae/pae_options.h"
+#include "stages/tsne/scatter_plot.h"
+#include "stages/tsne/tsne.h"
+#include "stages/windows/windows.h"
+
+namespace comand::clusters {
+namespace {
+
+constexpr double kTwoPi = 6.283185307179586;
+
+struct Latents {
+  RowMatrixXf afb, phase;
+  std::vector<int32_t> motion, centre;
+};
+
+Latents ReadLatents(const std::string& path) {
+  Hdf5Reader r(path);
+  Latents l;
+  l.afb = r.ReadMatrixF32("/afb", -1);
+  l.phase = r.ReadMatrixF32("/phase", l.afb.cols() / 3);
+  l.motion = r.ReadI32("/window_motion", {l.afb.rows()});
+  l.centre = r.ReadI32("/window_centre", {l.afb.rows()});
+  return l;
+}
+
+// Per-dimension z-score (population std, floored).
+void Standardise(RowMatrixXf* x) {
+  const Eigen::RowVectorXd mean = x->cast<double>().colwise().mean();
+  const Eigen::RowVectorXd var =
+      (x->cast<double>().rowwise() - mean).array().square().colwise().mean();
+  for (Eigen::Index c = 0; c < x->cols(); ++c) {
+    const double s = std::max(std::sqrt(var[c]), 1e-12);
+    x->col(c) = ((x->col(c).cast<double>().array() - mean[c]) / s)
+                    .cast<float>()
+                    .matrix();
+  }
+}
+
+// The normalised 67-d window of latent window `w`, every `stride`-th frame.
+RowMatrixXf RawWindows(const stages::MotionStore& store,
+                       const Latents& l,
+                       const std::vector<int64_t>& rows,
+                       int tw,
+                       int stride) {
+  std::vector<const RowMatrixXf*> features;
+  for (const auto& m : store.motions) features.push_back(&m.features);
+  stages::WindowSet set;
+  set.motion = l.motion;
+  set.centre = l.centre;
+  set.clamped.assign(l.motion.size(), 0);
+  const std::vector<float> flat =
+      stages::GatherWindows(features, store.mean, store.std, set, rows, tw);
+  const int d = stages::kMotionFeatureDims, taps = (tw + stride - 1) / stride;
+  RowMatrixXf out(rows.size(), d * taps);
+  for (size_t i = 0; i < rows.size(); ++i) {
+    for (int c = 0; c < d; ++c) {
+      for (int t = 0; t < taps; ++t)
+        out(i, c * taps + t) = flat[(i * d + c) * tw + t * stride];
+    }
+  }
+  return out;
+}
+
+// The feature matrix of one choice, before z-scoring.
+RowMatrixXf Features(const std::string& kind,
+                     const stages::MotionStore& store,
+                     const Latents& l,
+                     const std::vector<int64_t>& rows,
+                     int tw) {
+  const int64_t n = static_cast<int64_t>(rows.size()), c = l.phase.cols();
+  if (kind == "afb" || kind == "afb_phase") {
+    RowMatrixXf x(n, kind == "afb" ? 3 * c : 5 * c);
+    for (int64_t i = 0; i < n; ++i) {
+      x.row(i).head(3 * c) = l.afb.row(rows[i]);
+      if (kind == "afb_phase") {
+        for (int64_t j = 0; j < c; ++j) {
+          x(i, 3 * c + j) =
+              static_cast<float>(std::sin(kTwoPi * l.phase(rows[i], j)));
+          x(i, 4 * c + j) =
+              static_cast<float>(std::cos(kTwoPi * l.phase(rows[i], j)));
+        }
+      }
+    }
+    return x;
+  }
+  if (kind == "mean_std") {
+    const RowMatrixXf raw = RawWindows(store, l, rows, tw, 1);
+    const int d = stages::kMotionFeatureDims;
+    RowMatrixXf x(n, 2 * d);
+    for (int64_t i = 0; i < n; ++i) {
+      for (int k = 0; k < d; ++k) {
+        const Eigen::ArrayXf v =
+            raw.row(i).segment(k * tw, tw).transpose().array();
+        x(i, k) = v.mean();
+        x(i, d + k) = std::sqrt((v - v.mean()).square().mean());
+      }
+    }
+    return x;
+  }
+  // pca_raw: the raw window (every 4th frame, 67 x 11) projected on its top
+  // 3C principal components, computed over the clustered windows.
+  const RowMatrixXf raw = RawWindows(store, l, rows, tw, 4);
+  const Eigen::RowVectorXd mean = raw.cast<double>().colwise().mean();
+  const Eigen::MatrixXd centred = raw.cast<double>().rowwise() - mean;
+  const Eigen::MatrixXd cov =
+      centred.transpose() * centred / std::max<double>(1.0, n - 1.0);
+  Eigen::SelfAdjointEigenSolver<Eigen::MatrixXd> eig(cov);
+  const Eigen::MatrixXd basis =
+      eig.eigenvectors().rightCols(3 * c).rowwise().reverse();
+  return (centred * basis).cast<float>();
+}
+
+struct Scores {
+  double nmi = NAN, ari = NAN, purity = NAN;
+};
+
+Scores Score(const std::vector<int32_t>& assignment,
+             const std::vector<int32_t>& truth) {
+  Scores s;
+  bool any = false;
+  for (int32_t t : truth) any = any || t >= 0;
+  if (!any) return s;
+  s.nmi = NormalizedMutualInfo(assignment, truth);
+  s.ari = AdjustedRandIndex(assignment, truth);
+  s.purity = Purity(assignment, truth);
+  return s;
+}
+
+Json ScoresJson(const Scores& s) {
+  auto v = [](double x) { return std::isnan(x) ? Json(nullptr) : Json(x); };
+  return {{"nmi", v(s.nmi)}, {"ari", v(s.ari)}, {"purity", v(s.purity)}};
+}
+
+constexpr int kSamplesPerCluster = 3;
+
+// For each cluster, the member windows nearest its centroid as joint
+// positions: samples/cluster_<id>_<k>.npy, [Tw, 22, 3] f32 (the store's
+// canonical joints around the window centre, edge frames repeated).
+void WriteSamples(const RunContext& ctx,
+                  const stages::MotionStore& store,
+                  const Latents& l,
+                  const std::vector<int64_t>& rows,
+                  const RowMatrixXf& x,
+                  const KMeansResult& km,
+                  const std::vector<ClusterName>& names,
+                  int tw,
+                  StageReport* report) {
+  const std::filesystem::path dir = ctx.stage_dir / "samples";
+  std::filesystem::create_directories(dir);
+  Json index = Json::array();
+  for (int c = 0; c < static_cast<int>(km.centroids.rows()); ++c) {
+    std::vector<std::pair<float, int64_t>> members;
+    for (size_t i = 0; i < rows.size(); ++i) {
+      if (km.assignment[i] == c)
+        members.push_back(
+            {(x.row(i) - km.centroids.row(c)).squaredNorm(), int64_t(i)});
+    }
+    std::sort(members.begin(), members.end());
+    for (int s = 0;
+         s < kSamplesPerCluster && s < static_cast<int>(members.size());
+         ++s) {
+      const int64_t w = rows[members[s].second];
+      const RowMatrixXf& joints = store.motions[l.motion[w]].joints;
+      RowMatrixXf window(tw, 66);
+      for (int t = 0; t < tw; ++t) {
+        const int64_t frame =
+            std::clamp<int64_t>(l.centre[w] - tw / 2 + t, 0, joints.rows() - 1);
+        window.row(t) = joints.row(frame);
+      }
+      char file[64];
+      std::snprintf(file, sizeof(file), "cluster_%02d_%d.npy", c, s);
+      WriteNpyF32((dir / file).string(), {tw, 22, 3}, window.data());
+      report->outputs.push_back(std::string("samples/") + file);
+      index.push_back({{"file", std::string("samples/") + file},
+                       {"cluster", c},
+                       {"name", names[c].name},
+                       {"motion", store.motions[l.motion[w]].name},
+                       {"centre", l.centre[w]}});
+    }
+  }
+  WriteJson((dir / "index.json").string(), index);
+  report->outputs.push_back("samples/index.json");
+}
+
+class ClustersStage : public Stage {
+ public:
+  explicit ClustersStage(const Config& config)
+      : options_(ReadClustersOptions(config.Section("clusters"))),
+        seed_(config.global().seed),
+        threads_(config.global().threads),
+        window_length_(static_cast<int>(
+            stages::ReadPaeOptions(config.Section("pae")).window_length)) {}
+  const char* Name() const override { return "clusters"; }
+  std::string CodeVersion() const override { return "1"; }
+  Json Params() const override {
+    return {{"k", options_.k},
+            {"n_init", options_.n_init},
+            {"max_iter", options_.max_iter},
+            {"tol", options_.tol},
+            {"features", options_.features},
+            {"subset", options_.subset},
+            {"ablation", options_.ablation},
+            {"perplexity", options_.perplexity},
+            {"tsne_iterations", options_.tsne_iterations}};
+  }
+  StageReport Run(const RunContext& ctx) override;
+
+ private:
+  KMeansResult Cluster(const RowMatrixXf& x) const {
+    KMeansOptions o;
+    o.k = options_.k;
+    o.n_init = options_.n_init;
+    o.max_iter = options_.max_iter;
+    o.tol = options_.tol;
+    o.seed = seed_;
+    o.threads = threads_;
+    return KMeans(x, o);
+  }
+
+  ClustersOptions options_;
+  uint64_t seed_;
+  int threads_;
+  int window_length_;
+};
+
+StageReport ClustersStage::Run(const RunContext& ctx) {
+  const stages::MotionStore store =
+      stages::ReadMotionStore((ctx.InputDir("ingest") / "motions.h5").string());
+  const std::string latents_path =
+      (ctx.InputDir("latents") / "latents.h5").string();
+  const Latents l = ReadLatents(latents_path);
+  const std::string subset =
+      options_.subset != "auto"
+          ? options_.subset
+          : (store.source == "humanml3d" ? "paper_2to4s" : "all");
+  std::vector<int64_t> rows;
+  for (int64_t i = 0; i < l.afb.rows(); ++i) {
+    const int64_t frames = store.motions[l.motion[i]].features.rows();
+    if (subset == "all" || (frames >= 40 && frames <= 80)) rows.push_back(i);
+  }
+  if (static_cast<int64_t>(rows.size()) <= options_.k) {
+    throw InputError(latents_path,
+                     "clusters.k",
+                     std::to_string(rows.size()) +
+                         " windows for k = " + std::to_string(options_.k));
+  }
+  const int64_t n = static_cast<int64_t>(rows.size());
+  std::vector<int32_t> content(n), verb(n);
+  std::vector<const std::vector<std::string>*> captions(n);
+  std::vector<std::vector<std::string>> motion_tokens(store.motions.size());
+  for (size_t m = 0; m < store.motions.size(); ++m) {
+    for (const auto& c : store.motions[m].captions)
+      motion_tokens[m].push_back(c.tokens);
+  }
+  for (int64_t i = 0; i < n; ++i) {
+    const auto& m = store.motions[l.motion[rows[i]]];
+    content[i] = m.content;
+    verb[i] = m.verb;
+    captions[i] = &motion_tokens[l.motion[rows[i]]];
+  }
+
+  RowMatrixXf x = Features(options_.features, store, l, rows, window_length_);
+  Standardise(&x);
+  LOG(INFO) << "clusters: k-means k=" << options_.k << " on " << n
+            << " windows x " << x.cols() << " (" << options_.features
+            << ", subset " << subset << ")";
+  const KMeansResult km = Cluster(x);
+  const std::vector<ClusterName> names =
+      NameClusters(km.assignment, options_.k, captions);
+  const Scores quality = Score(km.assignment, content);
+  const Scores verb_quality = Score(km.assignment, verb);
+
+  Json ablation = Json::array();
+  if (options_.ablation) {
+    for (const char* kind : {"afb", "afb_phase", "pca_raw", "mean_std"}) {
+      Scores s = quality;
+      if (kind != options_.features) {
+        RowMatrixXf f = Features(kind, store, l, rows, window_length_);
+        Standardise(&f);
+        s = Score(Cluster(f).assignment, content);
+      }
+      Json row = ScoresJson(s);
+      row["features"] = kind;
+      ablation.push_back(row);
+    }
+  }
+
+  tsne::TsneOptions t;
+  t.perplexity = std::min(options_.perplexity, (n - 1) / 3.0);
+  t.iterations = options_.tsne_iterations;
+  t.seed = seed_;
+  t.threads = threads_;
+  const RowMatrixXf xy = tsne::Tsne(x, t);
+  std::vector<int> group(km.assignment.begin(), km.assignment.end());
+  std::vector<std::string> legend;
+  for (int c = 0; c < options_.k; ++c)
+    legend.push_back(std::to_string(c) + " " + names[c].name);
+  tsne::WriteScatterPng((ctx.stage_dir / "tsne.png").string(),
+                        xy,
+                        group,
+                        legend,
+                        "t-SNE of " + options_.features +
+                            " latents, coloured by cluster (k = " +
+                            std::to_string(options_.k) + ")");
+  StageReport report;
+  report.outputs = {"clusters.h5", "report.json", "report.md", "tsne.png"};
+  if (!store.content_names.empty()) {
+    std::vector<int> label_group(content.begin(), content.end());
+    tsne::WriteScatterPng((ctx.stage_dir / "tsne_labels.png").string(),
+                          xy,
+                          label_group,
+                          store.content_names,
+                          "t-SNE of " + options_.features +
+                              " latents, coloured by content label");
+    report.outputs.push_back("tsne_labels.png");
+  }
+
+  WriteSamples(ctx, store, l, rows, x, km, names, window_length_, &report);
+
+  Hdf5Writer w((ctx.stage_dir / "clusters.h5").string());
+  w.WriteVector("/assignment", km.assignment);
+  w.WriteMatrix("/features", x);
+  w.WriteMatrix("/centroids", km.centroids);
+  std::vector<int32_t> window_index(rows.begin(), rows.end());
+  w.WriteVector("/window_index", window_index);
+  w.WriteMatrix("/tsne", xy);
+  w.Commit();
+
+  Json clusters = Json::array();
+  std::vector<int64_t> sizes(options_.k, 0);
+  for (int32_t a : km.assignment) ++sizes[a];
+  for (int c = 0; c < options_.k; ++c) {
+    clusters.push_back({{"id", c},
+                        {"size", sizes[c]},
+                        {"name", names[c].name},
+                        {"top_words", names[c].top_words},
+                        {"mixed", names[c].mixed}});
+  }
+  Json j = {{"k", options_.k},
+            {"n_windows", n},
+            {"inertia", km.inertia},
+            {"features", options_.features},
+            {"subset", subset},
+            {"clusters", clusters},
+            {"ablation", ablation}};
+  if (!std::isnan(quality.nmi)) {
+    j["label"] = store.source == "synthetic" ? "action" : "content";
+    j.update(ScoresJson(quality));
+  }
+  if (!std::isnan(verb_quality.nmi)) j["nmi_verb"] = verb_quality.nmi;
+  WriteJson((ctx.stage_dir / "report.json").string(), j);
+
+  std::ostringstream md;
+  md << "# Action clusters (k = " << options_.k << ", " << n << " windows, "
+     << options_.features << ")\n\n"
+     << "| id | name | size | top words | mixed |\n| --- | --- | --- | --- | "
+        "--- |\n";
+  for (int c = 0; c < options_.k; ++c) {
+    std::string words;
+    for (const auto& wd : names[c].top_words)
+      words += (words.empty() ? "" : ", ") + wd;
+    md << "| " << c << " | " << names[c].name << " | " << sizes[c] << " | "
+       << words << " | " << (names[c].mixed ? "yes" : "") << " |\n";
+  }
+  if (!ablation.empty()) {
+    md << "\n## Ablation: clustering quality against the "
+       << j.value("label", std::string("content"))
+       << " label\n\n| features | NMI | ARI | purity |\n| --- | --- | --- | "
+          "--- |\n";
+    for (const auto& a : ablation) {
+      auto f = [](const Json& v) {
+        if (v.is_null()) return std::string("—");
+        char b[16];
+        std::snprintf(b, sizeof(b), "%.3f", v.get<double>());
+        return std::string(b);
+      };
+      md << "| " << a["features"].get<std::string>() << " | " << f(a["nmi"])
+         << " | " << f(a["ari"]) << " | " << f(a["purity"]) << " |\n";
+    }
+  }
+  WriteFileAtomic((ctx.stage_dir / "report.md").string(), md.str());
+
+  report.num_items = n;
+  report.summary = {
+      {"k", options_.k}, {"n_windows", n}, {"inertia", km.inertia}};
+  report.summary.update(ScoresJson(quality));
+  return report;
+}
+
+}  // namespace
+
+void ClustersOptions::Check(const ConfigNode& n) const {
+  CheckGt(n, "k", k, 1);
+  CheckGt(n, "n_init", n_init, 0);
+  CheckGt(n, "max_iter", max_iter, 0);
+  CheckGt(n, "tol", tol, 0);
+  CheckOneOf(
+      n, "features", features, {"afb", "afb_phase", "pca_raw", "mean_std"});
+  CheckOneOf(n, "subset", subset, {"auto", "all", "paper_2to4s"});
+  CheckGt(n, "perplexity", perplexity, 1);
+  CheckGt(n, "tsne_iterations", tsne_iterations, 0);
+}
+
+ClustersOptions ReadClustersOptions(const ConfigNode& n) {
+  ClustersOptions o;
+  n.Read("k", &o.k);
+  n.Read("n_init", &o.n_init);
+  n.Read("max_iter", &o.max_iter);
+  n.Read("tol", &o.tol);
+  n.Read("features", &o.features);
+  n.Read("subset", &o.subset);
+  n.Read("ablation", &o.ablation);
+  n.Read("perplexity", &o.perplexity);
+  n.Read("tsne_iterations", &o.tsne_iterations);
+  n.RejectUnknownKeys({"k",
+                       "n_init",
+                       "max_iter",
+                       "tol",
+                       "features",
+                       "subset",
+                       "ablation",
+                       "perplexity",
+                       "tsne_iterations"});
+  o.Check(n);
+  return o;
+}
+
+std::unique_ptr<Stage> MakeClustersStage(const Config& config) {
+  return std::make_unique<ClustersStage>(config);
+}
+
+}  // namespace comand::clusters

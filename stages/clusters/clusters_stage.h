@@ -1,0 +1,44 @@
+#pragma once
+// The `clusters` stage (architecture.md §1, §4; models.md §6): k-means on
+// the latents of the windows that `clusters.subset` selects, cluster names
+// from the captions, quality against labels, an ablation over feature
+// choices, and a t-SNE picture. Outputs in clusters/:
+//   clusters.h5   /assignment [N] i32, /features [N, d] f32 (z-scored),
+//                 /centroids [K, d] f32, /window_index [N] i32 (row in
+//                 latents/latents.h5), /tsne [N, 2] f32
+//   report.json   k, n_windows, inertia, clusters[] (id, size, name,
+//                 top_words, mixed), label/nmi/ari/purity/nmi_verb where
+//                 labels exist, ablation[] (features, nmi, ari, purity)
+//   report.md     the cluster table (the paper's Table 1) and the ablation
+//   tsne.png      t-SNE coloured by cluster; tsne_labels.png by label
+//   samples/      per cluster the 3 windows nearest its centroid as joint
+//                 positions cluster_<id>_<k>.npy [Tw, 22, 3] f32 (render with
+//                 tools/render_motion.py), listed in samples/index.json
+
+#include <memory>
+#include <string>
+
+#include "pipeline/stage.h"
+
+namespace comand::clusters {
+
+struct ClustersOptions {
+  int k = 30;          // clusters (the paper's K)
+  int n_init = 10;     // k-means++ restarts; the lowest inertia wins
+  int max_iter = 300;  // Lloyd iterations per restart
+  double tol =
+      1e-4;  // scikit-learn's tolerance (relative to the mean feature variance)
+  std::string features =
+      "afb";  // afb | afb_phase | pca_raw | mean_std: what is clustered
+  std::string subset =
+      "auto";  // auto | all | paper_2to4s (motions of 2-4 s; auto = by source)
+  bool ablation = true;        // also score the other feature choices
+  double perplexity = 30;      // t-SNE perplexity
+  int tsne_iterations = 1000;  // t-SNE gradient steps
+  void Check(const ConfigNode& node) const;
+};
+ClustersOptions ReadClustersOptions(const ConfigNode& node);
+
+std::unique_ptr<Stage> MakeClustersStage(const Config& config);
+
+}  // namespace comand::clusters

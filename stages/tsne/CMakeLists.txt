@@ -1,0 +1,16 @@
+# comand_tsne: t-SNE embeddings (exact and Barnes-Hut) and their scatter plots.
+# Cairo is a private dependency: no cairo type appears in a header.
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
+
+comand_add_library(NAME comand_tsne
+  SRCS
+    scatter_plot.cc
+    tsne.cc
+    tsne_gradient.cc
+  PUBLIC_DEPS
+    comand_core
+  PRIVATE_DEPS
+    OpenMP::OpenMP_CXX
+    PkgConfig::CAIRO
+)
