@@ -213,10 +213,10 @@ class ClustersStage : public Stage {
   const char* Name() const override { return "clusters"; }
   std::string CodeVersion() const override { return "1"; }
   Json Params() const override {
-    return {{"k", options_.k},
-            {"n_init", options_.n_init},
-            {"max_iter", options_.max_iter},
-            {"tol", options_.tol},
+    return {{"k", options_.kmeans.k},
+            {"n_init", options_.kmeans.n_init},
+            {"max_iter", options_.kmeans.max_iter},
+            {"tol", options_.kmeans.tol},
             {"features", options_.features},
             {"subset", options_.subset},
             {"ablation", options_.ablation},
@@ -227,11 +227,7 @@ class ClustersStage : public Stage {
 
  private:
   KMeansResult Cluster(const RowMatrixXf& x) const {
-    KMeansOptions o;
-    o.k = options_.k;
-    o.n_init = options_.n_init;
-    o.max_iter = options_.max_iter;
-    o.tol = options_.tol;
+    KMeansOptions o = options_.kmeans;
     o.seed = seed_;
     o.threads = threads_;
     return KMeans(x, o);
@@ -258,11 +254,11 @@ StageReport ClustersStage::Run(const RunContext& ctx) {
     const int64_t frames = store.motions[l.motion[i]].features.rows();
     if (subset == "all" || (frames >= 40 && frames <= 80)) rows.push_back(i);
   }
-  if (static_cast<int64_t>(rows.size()) <= options_.k) {
+  if (static_cast<int64_t>(rows.size()) <= options_.kmeans.k) {
     throw InputError(latents_path,
                      "clusters.k",
-                     std::to_string(rows.size()) +
-                         " windows for k = " + std::to_string(options_.k));
+                     std::to_string(rows.size()) + " windows for k = " +
+                         std::to_string(options_.kmeans.k));
   }
   const int64_t n = static_cast<int64_t>(rows.size());
   std::vector<int32_t> content(n), verb(n);
@@ -281,12 +277,12 @@ StageReport ClustersStage::Run(const RunContext& ctx) {
 
   RowMatrixXf x = Features(options_.features, store, l, rows, window_length_);
   Standardise(&x);
-  LOG(INFO) << "clusters: k-means k=" << options_.k << " on " << n
+  LOG(INFO) << "clusters: k-means k=" << options_.kmeans.k << " on " << n
             << " windows x " << x.cols() << " (" << options_.features
             << ", subset " << subset << ")";
   const KMeansResult km = Cluster(x);
   const std::vector<ClusterName> names =
-      NameClusters(km.assignment, options_.k, captions);
+      NameClusters(km.assignment, options_.kmeans.k, captions);
   const Scores quality = Score(km.assignment, content);
   const Scores verb_quality = Score(km.assignment, verb);
 
@@ -313,7 +309,7 @@ StageReport ClustersStage::Run(const RunContext& ctx) {
   const RowMatrixXf xy = tsne::Tsne(x, t);
   std::vector<int> group(km.assignment.begin(), km.assignment.end());
   std::vector<std::string> legend;
-  for (int c = 0; c < options_.k; ++c)
+  for (int c = 0; c < options_.kmeans.k; ++c)
     legend.push_back(std::to_string(c) + " " + names[c].name);
   tsne::WriteScatterPng((ctx.stage_dir / "tsne.png").string(),
                         xy,
@@ -321,7 +317,7 @@ StageReport ClustersStage::Run(const RunContext& ctx) {
                         legend,
                         "t-SNE of " + options_.features +
                             " latents, coloured by cluster (k = " +
-                            std::to_string(options_.k) + ")");
+                            std::to_string(options_.kmeans.k) + ")");
   StageReport report;
   report.outputs = {"clusters.h5", "report.json", "report.md", "tsne.png"};
   if (!store.content_names.empty()) {
@@ -347,16 +343,16 @@ StageReport ClustersStage::Run(const RunContext& ctx) {
   w.Commit();
 
   Json clusters = Json::array();
-  std::vector<int64_t> sizes(options_.k, 0);
+  std::vector<int64_t> sizes(options_.kmeans.k, 0);
   for (int32_t a : km.assignment) ++sizes[a];
-  for (int c = 0; c < options_.k; ++c) {
+  for (int c = 0; c < options_.kmeans.k; ++c) {
     clusters.push_back({{"id", c},
                         {"size", sizes[c]},
                         {"name", names[c].name},
                         {"top_words", names[c].top_words},
                         {"mixed", names[c].mixed}});
   }
-  Json j = {{"k", options_.k},
+  Json j = {{"k", options_.kmeans.k},
             {"n_windows", n},
             {"inertia", km.inertia},
             {"features", options_.features},
@@ -371,11 +367,11 @@ StageReport ClustersStage::Run(const RunContext& ctx) {
   WriteJson((ctx.stage_dir / "report.json").string(), j);
 
   std::ostringstream md;
-  md << "# Action clusters (k = " << options_.k << ", " << n << " windows, "
-     << options_.features << ")\n\n"
+  md << "# Action clusters (k = " << options_.kmeans.k << ", " << n
+     << " windows, " << options_.features << ")\n\n"
      << "| id | name | size | top words | mixed |\n| --- | --- | --- | --- | "
         "--- |\n";
-  for (int c = 0; c < options_.k; ++c) {
+  for (int c = 0; c < options_.kmeans.k; ++c) {
     std::string words;
     for (const auto& wd : names[c].top_words)
       words += (words.empty() ? "" : ", ") + wd;
@@ -402,7 +398,7 @@ StageReport ClustersStage::Run(const RunContext& ctx) {
 
   report.num_items = n;
   report.summary = {
-      {"k", options_.k}, {"n_windows", n}, {"inertia", km.inertia}};
+      {"k", options_.kmeans.k}, {"n_windows", n}, {"inertia", km.inertia}};
   report.summary.update(ScoresJson(quality));
   return report;
 }
@@ -410,10 +406,7 @@ StageReport ClustersStage::Run(const RunContext& ctx) {
 }  // namespace
 
 void ClustersOptions::Check(const ConfigNode& n) const {
-  CheckGt(n, "k", k, 1);
-  CheckGt(n, "n_init", n_init, 0);
-  CheckGt(n, "max_iter", max_iter, 0);
-  CheckGt(n, "tol", tol, 0);
+  kmeans.Check(n);
   CheckOneOf(
       n, "features", features, {"afb", "afb_phase", "pca_raw", "mean_std"});
   CheckOneOf(n, "subset", subset, {"auto", "all", "paper_2to4s"});
@@ -423,10 +416,7 @@ void ClustersOptions::Check(const ConfigNode& n) const {
 
 ClustersOptions ReadClustersOptions(const ConfigNode& n) {
   ClustersOptions o;
-  n.Read("k", &o.k);
-  n.Read("n_init", &o.n_init);
-  n.Read("max_iter", &o.max_iter);
-  n.Read("tol", &o.tol);
+  o.kmeans = ReadKMeansOptions(n);  // k, n_init, max_iter, tol
   n.Read("features", &o.features);
   n.Read("subset", &o.subset);
   n.Read("ablation", &o.ablation);

@@ -19,15 +19,13 @@
 #include <string>
 
 #include "pipeline/stage.h"
+#include "stages/clusters/kmeans.h"
 
 namespace comand::clusters {
 
 struct ClustersOptions {
-  int k = 30;          // clusters (the paper's K)
-  int n_init = 10;     // k-means++ restarts; the lowest inertia wins
-  int max_iter = 300;  // Lloyd iterations per restart
-  double tol =
-      1e-4;  // scikit-learn's tolerance (relative to the mean feature variance)
+  KMeansOptions kmeans;  // clusters.k, n_init, max_iter, tol (seed and threads
+                         // from the run)
   std::string features =
       "afb";  // afb | afb_phase | pca_raw | mean_std: what is clustered
   std::string subset =
@@ -35,6 +33,7 @@ struct ClustersOptions {
   bool ablation = true;        // also score the other feature choices
   double perplexity = 30;      // t-SNE perplexity
   int tsne_iterations = 1000;  // t-SNE gradient steps
+  // Throws InputError naming the config line and `clusters.<key>`.
   void Check(const ConfigNode& node) const;
 };
 ClustersOptions ReadClustersOptions(const ConfigNode& node);
