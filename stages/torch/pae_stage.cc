@@ -22,39 +22,24 @@ namespace fs = std::filesystem;
 
 constexpr int64_t kEvalBatch = 256;
 
-// Mean squared reconstruction error per element over the windows `indices`.
-double EvalLoss(PeriodicAutoencoder model,
-                const PaeData& data,
-                const stages::WindowSet& set,
-                const std::vector<int64_t>& indices,
-                torch::Device device) {
-  if (indices.empty()) return std::nan("");
-  torch::NoGradGuard no_grad;
-  model->eval();
-  double sum = 0;
-  int64_t elements = 0;
-  for (size_t b = 0; b < indices.size(); b += kEvalBatch) {
-    const std::vector<int64_t> chunk(
-        indices.begin() + b,
-        indices.begin() + std::min(indices.size(), b + kEvalBatch));
-    const torch::Tensor x = data.Gather(set, chunk, device);
-    sum += (model->forward(x).reconstruction - x).pow(2).sum().item<double>();
-    elements += x.numel();
-  }
-  model->train();
-  return sum / static_cast<double>(elements);
-}
+struct EvalResult {
+  double mse =
+      std::nan("");  // mean squared error per element (normalised units)
+  double joint_mm =
+      std::nan("");  // mean joint-position error in joint space (mm)
+};
 
-// Mean joint-position error (mm) of the reconstruction in joint space: the
-// RIC dims 4..66 (21 root-relative joints, models.md §0) denormalised with the
-// store's Std, per joint the Euclidean error, averaged over joints, frames and
-// the windows `indices`.
-double JointErrorMm(PeriodicAutoencoder model,
+// The reconstruction error over the windows `indices` of `set`, in one pass:
+// the MSE over all elements, and in joint space the RIC dims 4..66 (21
+// root-relative joints, models.md §0) denormalised with the store's Std, per
+// joint the Euclidean error averaged over joints, frames and windows.
+EvalResult Evaluate(PeriodicAutoencoder model,
                     const PaeData& data,
                     const stages::WindowSet& set,
                     const std::vector<int64_t>& indices,
                     torch::Device device) {
-  if (indices.empty()) return std::nan("");
+  EvalResult r;
+  if (indices.empty()) return r;
   torch::NoGradGuard no_grad;
   model->eval();
   const Eigen::VectorXf ric_std = data.store.std.segment(4, 63);
@@ -63,23 +48,26 @@ double JointErrorMm(PeriodicAutoencoder model,
           const_cast<float*>(ric_std.data()), {1, 63, 1}, torch::kFloat32)
           .clone()
           .to(device);
-  double sum = 0;
-  int64_t count = 0;
+  double squared = 0, joint = 0;
+  int64_t elements = 0, joints = 0;
   for (size_t b = 0; b < indices.size(); b += kEvalBatch) {
     const std::vector<int64_t> chunk(
         indices.begin() + b,
         indices.begin() + std::min(indices.size(), b + kEvalBatch));
     const torch::Tensor x = data.Gather(set, chunk, device);
-    const torch::Tensor diff =
-        (model->forward(x).reconstruction - x).slice(1, 4, 67) *
-        scale;  // metres
+    const torch::Tensor err = model->forward(x).reconstruction - x;
+    squared += err.pow(2).sum().item<double>();
+    elements += x.numel();
+    const torch::Tensor metres = err.slice(1, 4, 67) * scale;
     const torch::Tensor per_joint =
-        diff.reshape({x.size(0), 21, 3, x.size(2)}).pow(2).sum(2).sqrt();
-    sum += per_joint.sum().item<double>();
-    count += per_joint.numel();
+        metres.reshape({x.size(0), 21, 3, x.size(2)}).pow(2).sum(2).sqrt();
+    joint += per_joint.sum().item<double>();
+    joints += per_joint.numel();
   }
   model->train();
-  return 1000.0 * sum / static_cast<double>(count);
+  r.mse = squared / static_cast<double>(elements);
+  r.joint_mm = 1000.0 * joint / static_cast<double>(joints);
+  return r;
 }
 
 // Latent windows of the validation motions.
@@ -168,7 +156,7 @@ StageReport RunPaeStage(const RunContext& ctx) {
         trainer.StepIndex() % trainer.StepsPerEpoch() == 0 || trainer.Done();
     if (!epoch_end) continue;
     const int64_t epoch = (trainer.StepIndex() - 1) / trainer.StepsPerEpoch();
-    const double val_loss = EvalLoss(model, data, data.latent, val, device);
+    const double val_loss = Evaluate(model, data, data.latent, val, device).mse;
     const double train_loss = epoch_loss / static_cast<double>(epoch_steps);
     history.epochs.push_back({{"epoch", epoch},
                               {"steps", trainer.StepIndex()},
@@ -199,7 +187,7 @@ StageReport RunPaeStage(const RunContext& ctx) {
   torch::load(model, best_path.string());
   SaveModel(model, ctx.stage_dir / "model.pt");
   const double joint_error_mm =
-      JointErrorMm(model, data, data.latent, val, device);
+      Evaluate(model, data, data.latent, val, device).joint_mm;
   LOG(INFO) << "pae: kept epoch " << history.best_epoch
             << ", validation joint error " << joint_error_mm << " mm";
   const Json& last = history.epochs.back();
