@@ -59,8 +59,9 @@ add_subdirectory(pipeline/core/motion)
 add_subdirectory(pipeline/core/synth)
 add_subdirectory(pipeline/core/text)
 add_subdirectory(pipeline/core/mocap)
-# Modules of the clustering stage (each folder has its own target).
-foreach(module stages/clusters stages/tsne)
+# Modules with their own targets: clustering, t-SNE, inverse kinematics and
+# the evaluation math (each folder has its own CMakeLists).
+foreach(module stages/clusters stages/tsne ik eval)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()
@@ -69,6 +70,10 @@ add_subdirectory(stages)
 if(COMAND_WITH_TORCH)
   find_package(Torch REQUIRED)
   add_subdirectory(stages/torch)
+  # The evaluator networks (linked into the torch plugin by stages/torch).
+  if(EXISTS ${PROJECT_SOURCE_DIR}/eval/torch/CMakeLists.txt)
+    add_subdirectory(eval/torch)
+  endif()
 endif()
 add_subdirectory(pipeline)
 if(COMAND_BUILD_TESTS)

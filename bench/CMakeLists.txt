@@ -1,5 +1,5 @@
 # Benchmark programs, one folder each; `make bench` runs them (scripts/bench.sh).
-foreach(suite motion mocap synth core stages clusters torch)
+foreach(suite motion mocap synth core stages clusters ik eval torch)
   # The libtorch benchmarks exist only when the torch stages are built.
   if(suite STREQUAL "torch" AND NOT TARGET comand_torch)
     continue()

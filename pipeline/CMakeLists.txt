@@ -16,7 +16,10 @@ comand_add_library(NAME comand_pipeline
 comand_add_library(NAME comand_commands
   SRCS
     commands/cli.cc
+    commands/embed_command.cc
     commands/graph_commands.cc
+    commands/ik_command.cc
+    commands/metrics_command.cc
     commands/motion_commands.cc
     commands/pending_commands.cc
     commands/torch_info_command.cc
@@ -26,6 +29,8 @@ comand_add_library(NAME comand_commands
     CLI11::CLI11
     comand_mocap
     comand_motion
+    # comand_ik
+    # comand_eval
 )
 
 # The binary does not link libtorch: torch stages live in the plugin

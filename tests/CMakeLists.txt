@@ -12,9 +12,9 @@ target_include_directories(comand_testing_data PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(comand_testing_data PUBLIC comand_synth comand_motion)
 
 # Each module's tests live in their own folder with their own CMakeLists.
-foreach(module core motion mocap text pipeline stages synth clusters tsne torch)
+foreach(module core motion mocap text pipeline stages synth clusters tsne ik eval torch eval_torch)
   # The libtorch tests exist only when the torch stages are built.
-  if(module STREQUAL "torch" AND NOT TARGET comand_torch)
+  if(module MATCHES "torch$" AND NOT TARGET comand_torch)
     continue()
   endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${module}/CMakeLists.txt)

@@ -25,6 +25,9 @@ int RunCommand(int argc, char** argv) {
   AddGraphCommands(&app);
   AddMotionCommands(&app);
   AddPendingCommands(&app);
+  AddIkCommand(&app);
+  AddMetricsCommand(&app);
+  AddEmbedCommand(&app);
   AddTorchInfoCommand(&app);
   try {
     app.parse(argc, argv);

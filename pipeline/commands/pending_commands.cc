@@ -7,7 +7,6 @@
 #include "pipeline/core/error.h"
 
 namespace comand {
-namespace {
 
 void AddPending(CLI::App* app,
                 const char* name,
@@ -21,21 +20,7 @@ void AddPending(CLI::App* app,
   sub->callback([message] { throw NotAvailableError(message); });
 }
 
-}  // namespace
-
 void AddPendingCommands(CLI::App* app) {
-  AddPending(app,
-             "ik",
-             "Joint positions -> rotations -> full 263-d features",
-             "issue #6, inverse kinematics");
-  AddPending(app,
-             "metrics",
-             "Metric math on given embeddings (JSON on stdout)",
-             "issue #7, evaluation");
-  AddPending(app,
-             "embed",
-             "Evaluator embeddings from given inputs",
-             "issue #7, evaluation");
   AddPending(
       app, "generate", "Text -> motion (.npy or .bvh)", "issue #8, synthesis");
   AddPending(app,
