@@ -61,7 +61,7 @@ add_subdirectory(pipeline/core/text)
 add_subdirectory(pipeline/core/mocap)
 # Modules with their own targets: clustering, t-SNE, inverse kinematics and
 # the evaluation math (each folder has its own CMakeLists).
-foreach(module stages/clusters stages/tsne ik eval)
+foreach(module stages/clusters stages/tsne ik eval stages/matching)
   if(EXISTS ${PROJECT_SOURCE_DIR}/${module}/CMakeLists.txt)
     add_subdirectory(${module})
   endif()

@@ -1,7 +1,7 @@
 # Benchmark programs, one folder each; `make bench` runs them (scripts/bench.sh).
-foreach(suite motion mocap synth core stages clusters ik eval torch)
+foreach(suite motion mocap synth core stages clusters ik eval torch eval_torch matching)
   # The libtorch benchmarks exist only when the torch stages are built.
-  if(suite STREQUAL "torch" AND NOT TARGET comand_torch)
+  if(suite MATCHES "torch$" AND NOT TARGET comand_torch)
     continue()
   endif()
   if(EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/${suite}/CMakeLists.txt)

@@ -38,3 +38,39 @@ clusters:                 # k-means on [A, F, B] (models.md §6), the paper's K
   ablation: true
   perplexity: 30
   tsne_iterations: 1000
+
+l2m:                      # Latent-to-Motion (models.md §3, §7 "small"): 1,412,035 parameters
+  model_dim: 128
+  ff_dim: 256
+  num_layers: 3
+  num_heads: 4
+  dropout: 0.1
+  max_frames: 120           # longer training clips are cropped (J = 6)
+  batch_size: 16
+  steps: 250
+  lr: 5.0e-4               # AdamW, constant (weight decay 0.01)
+
+t2l:                      # Text-to-Latent (models.md §4, §7 "small"): 1,410,712 parameters
+  text_features: word_vectors   # word_vectors | hashed_bag (tests without the table)
+  model_dim: 128
+  ff_dim: 256
+  num_layers: 3
+  num_heads: 4
+  dropout: 0.1
+  batch_size: 32
+  steps: 500
+  lr: 5.0e-4
+
+evaluator:                # small (models.md §7), trained (evaluation.md §11.3)
+  text_hidden: 256
+  motion_hidden: 256
+  movement_hidden: 256
+  embedding_size: 128
+  batch_size: 32
+  steps: 250
+  lr: 1.0e-3
+  margin: 10.0
+
+evaluate:                 # Table 3 protocol (evaluation.md §5, small data §11.2)
+  replications: 20
+  crops_per_item: 4

@@ -29,8 +29,8 @@ comand_add_library(NAME comand_commands
     CLI11::CLI11
     comand_mocap
     comand_motion
-    # comand_ik
-    # comand_eval
+    comand_ik
+    comand_eval
 )
 
 # The binary does not link libtorch: torch stages live in the plugin

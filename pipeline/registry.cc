@@ -5,11 +5,18 @@
 
 #include <glog/logging.h>
 
+#include "eval/torch/evaluator_options.h"
 #include "pipeline/core/error.h"
 #include "pipeline/torch_stage.h"
 #include "stages/clusters/clusters_stage.h"
+#include "stages/evaluate/evaluate_options.h"
+#include "stages/generate/generate_options.h"
+#include "stages/generate/ik_stage.h"
 #include "stages/ingest/ingest_stage.h"
+#include "stages/l2m/l2m_options.h"
 #include "stages/pae/pae_options.h"
+#include "stages/report/report_stage.h"
+#include "stages/t2l/t2l_options.h"
 #include "stages/windows/windows_stage.h"
 
 namespace comand {
@@ -108,23 +115,51 @@ Registry DefaultRegistry() {
       }));
   e.push_back(
       Built("clusters", {"ingest", "latents"}, clusters::MakeClustersStage));
+  e.push_back(Built("l2m", {"ingest", "latents"}, [](const Config& c) {
+    return MakeTorchStage("l2m",
+                          stages::ReadL2mOptions(c.Section("l2m")).ToJson(),
+                          stages::kL2mCodeVersion,
+                          true,
+                          c);
+  }));
+  e.push_back(Built("t2l", {"ingest", "latents"}, [](const Config& c) {
+    return MakeTorchStage("t2l",
+                          stages::ReadT2lOptions(c.Section("t2l")).ToJson(),
+                          stages::kT2lCodeVersion,
+                          true,
+                          c);
+  }));
+  e.push_back(Built(
+      "generate", {"ingest", "latents", "l2m", "t2l"}, [](const Config& c) {
+        return MakeTorchStage(
+            "generate",
+            generate::ReadGenerateOptions(c.Section("generate")).ToJson(),
+            generate::kGenerateCodeVersion,
+            false,
+            c);
+      }));
+  e.push_back(Built("ik", {"generate"}, generate::MakeIkStage));
+  e.push_back(Built("evaluator", {"ingest"}, [](const Config& c) {
+    const eval_torch::EvaluatorOptions o =
+        eval_torch::ReadEvaluatorOptions(c.Section("evaluator"));
+    return MakeTorchStage("evaluator",
+                          o.ToJson(),
+                          eval_torch::kEvaluatorCodeVersion,
+                          o.weights.empty(),
+                          c);
+  }));
   e.push_back(
-      Planned("l2m", {"ingest", "latents"}, true, "issue #8 (synthesis)"));
-  e.push_back(
-      Planned("t2l", {"ingest", "latents"}, true, "issue #8 (synthesis)"));
-  e.push_back(Planned("generate",
-                      {"ingest", "latents", "clusters", "l2m", "t2l"},
-                      true,
-                      "issue #8 (synthesis)"));
-  e.push_back(
-      Planned("ik", {"generate"}, false, "issue #6 (inverse kinematics)"));
-  e.push_back(Planned("evaluator", {"ingest"}, true, "issue #7 (evaluation)"));
-  e.push_back(Planned("evaluate",
-                      {"ingest", "ik", "evaluator"},
-                      true,
-                      "issue #7 (evaluation)"));
-  e.push_back(Planned(
-      "report", {"clusters", "evaluate"}, false, "issue #7 (evaluation)"));
+      Built("evaluate", {"ingest", "ik", "evaluator"}, [](const Config& c) {
+        return MakeTorchStage(
+            "evaluate",
+            evaluate::ReadEvaluateOptions(c.Section("evaluate")).ToJson(),
+            evaluate::kEvaluateCodeVersion,
+            false,
+            c);
+      }));
+  e.push_back(Built("report",
+                    {"clusters", "evaluator", "evaluate"},
+                    report::MakeReportStage));
   return Registry(std::move(e));
 }
 

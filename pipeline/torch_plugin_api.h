@@ -8,13 +8,24 @@
 // `comand_torch_plugin_api`, returning a pointer to this table. Both sides
 // are built from the same tree with the same compiler, so C++ types may cross.
 
+#include <cstdint>
 #include <string>
 
 #include "pipeline/stage.h"
 
 namespace comand {
 
-constexpr int kTorchPluginAbiVersion = 2;
+constexpr int kTorchPluginAbiVersion = 3;
+
+// The inputs of `comand embed` (architecture.md §2): .npy paths; the four
+// text paths are all empty or all set.
+struct EmbedRequest {
+  std::string weights, motions, m_lens, motion_out;
+  std::string words, pos, cap_lens, text_out;
+  int64_t batch_size = 256;  // rows per forward pass
+  int threads = 0;           // libtorch intra-op threads (0 = all cores)
+  std::string device = "cpu";
+};
 
 struct TorchPluginApi {
   int abi_version;  // kTorchPluginAbiVersion of the plugin's build
@@ -32,6 +43,10 @@ struct TorchPluginApi {
   // configure(); its options come from context.config. Throws InputError,
   // or NotAvailableError for a name the plugin does not have.
   StageReport (*run_stage)(const std::string& name, const RunContext& context);
+  // `comand embed`: runs the evaluator of request.weights on the .npy
+  // inputs and writes the embeddings (eval/torch/evaluator_model.h). Throws
+  // InputError naming the file and the problem.
+  void (*embed)(const EmbedRequest& request);
 };
 
 }  // namespace comand

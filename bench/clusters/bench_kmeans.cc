@@ -3,11 +3,14 @@
 // float32 data, a 40-component anisotropic Gaussian mixture in 24-d at the
 // sizes of HumanML3D (175,000 latents) and Bandai (5,600). Prints one
 // markdown row per size. The last row averages
-// 8 seeds of the small set. Usage: comand_bench_kmeans [work_dir]
+// 8 seeds of the small set. Usage: comand_bench_kmeans [work_dir], or
+// comand_bench_kmeans --phases [repeats] [threads] for our phase timings
+// alone.
 
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <fstream>
 #include <iostream>
 #include <random>
@@ -129,12 +132,53 @@ void Row(int n, int seeds, const std::string& dir) {
       inertia / sk_inertia);
   std::cout << line << std::endl;
   std::cerr << "  ours: best_init " << r.best_init << ", " << r.iterations
-            << " iterations\n";
+            << " iterations; phases summed over restarts: seeding "
+            << r.seeding_seconds << " s, first assignment "
+            << r.first_assign_seconds << " s, Lloyd " << r.lloyd_seconds
+            << " s\n";
+}
+
+// Ours only on the HumanML3D-sized set, `repeats` times: wall and process
+// CPU seconds (the CPU time is steadier on a shared machine) and the phase
+// timings, wall seconds summed over the restarts.
+void Phases(int n, int repeats, int threads) {
+  const RowMatrixXf x = Mixture(n, 24, 20261212 + n);
+  comand::clusters::KMeansOptions options;
+  options.threads = threads;
+  for (int rep = 0; rep < repeats; ++rep) {
+    const auto t0 = std::chrono::steady_clock::now();
+    const std::clock_t c0 = std::clock();
+    const comand::clusters::KMeansResult r =
+        comand::clusters::KMeans(x, options);
+    const double cpu = static_cast<double>(std::clock() - c0) / CLOCKS_PER_SEC;
+    const double s =
+        std::chrono::duration<double>(std::chrono::steady_clock::now() - t0)
+            .count();
+    std::printf(
+        "n %d threads %d: %.3f s wall, %.3f s cpu, inertia %.6e, it %d | "
+        "seeding "
+        "%.3f, first assign %.3f, lloyd %.3f (thread-s)\n",
+        n,
+        threads,
+        s,
+        cpu,
+        r.inertia,
+        r.iterations,
+        r.seeding_seconds,
+        r.first_assign_seconds,
+        r.lloyd_seconds);
+  }
 }
 
 }  // namespace
 
 int main(int argc, char** argv) {
+  if (argc > 1 && std::string(argv[1]) == "--phases") {
+    const int repeats = argc > 2 ? std::stoi(argv[2]) : 3;
+    const int threads = argc > 3 ? std::stoi(argv[3]) : 2;
+    Phases(175000, repeats, threads);
+    return 0;
+  }
   const std::string dir = argc > 1 ? argv[1] : "/tmp";
   Row(175000, 1, dir);
   Row(5600, 1, dir);

@@ -1,16 +1,55 @@
-// `comand embed` (architecture.md §2).
+// `comand embed` (architecture.md §2): evaluator embeddings from given .npy
+// inputs. The evaluator runs in the libtorch plugin (pipeline/torch_loader.h),
+// eval/torch/evaluator_model.h RunEmbed.
+
+#include <memory>
 
 #include <CLI/CLI.hpp>
 
 #include "pipeline/commands/commands.h"
+#include "pipeline/core/error.h"
+#include "pipeline/torch_loader.h"
 
 namespace comand {
 
 void AddEmbedCommand(CLI::App* app) {
-  AddPending(app,
-             "embed",
-             "Evaluator embeddings from given inputs",
-             "issue #7, evaluation");
+  auto r = std::make_shared<EmbedRequest>();
+  CLI::App* sub =
+      app->add_subcommand("embed", "Evaluator embeddings from given inputs");
+  sub->add_option("--weights",
+                  r->weights,
+                  "Evaluator weights file (tools/convert_evaluator.py or the "
+                  "evaluator stage's weights.h5)")
+      ->required();
+  sub->add_option("--motions",
+                  r->motions,
+                  "Normalised motions (B, T, 263) .npy, zero after m_len")
+      ->required();
+  sub->add_option("--m-lens", r->m_lens, "Motion lengths (B,) int32/int64 .npy")
+      ->required();
+  sub->add_option("--motion-out",
+                  r->motion_out,
+                  "Output: motion embeddings (B, E) float32 .npy")
+      ->required();
+  sub->add_option("--words", r->words, "Word vectors (B, L, dim_word) .npy");
+  sub->add_option("--pos", r->pos, "POS one-hots (B, L, 15) .npy");
+  sub->add_option("--cap-lens",
+                  r->cap_lens,
+                  "Caption lengths incl. sos/eos (B,) int32/int64 .npy");
+  sub->add_option(
+      "--text-out", r->text_out, "Output: text embeddings (B, E) float32 .npy");
+  sub->add_option("--batch-size", r->batch_size, "Rows per forward pass")
+      ->check(CLI::PositiveNumber);
+  sub->add_option(
+         "--threads", r->threads, "libtorch intra-op threads (0 = all cores)")
+      ->check(CLI::NonNegativeNumber);
+  sub->add_option("--device", r->device, "cpu, cuda or cuda:N");
+  sub->callback([r] {
+    const TorchPluginApi& api = LoadTorchPlugin();
+    const std::string problem = api.configure(r->threads, r->device);
+    if (!problem.empty()) throw InputError("--device", "", problem);
+    api.embed(*r);
+  });
 }
 
 }  // namespace comand

@@ -1,16 +1,92 @@
-// `comand ik` (architecture.md §2).
+// `comand ik` (architecture.md §2): joint positions (T, 22, 3) → the fitted
+// target-skeleton motion → its 263-d features (T − 1, 263) f32, or the
+// fitted motion as BVH when --out ends in .bvh.
+
+#include <memory>
+#include <string>
+#include <vector>
 
 #include <CLI/CLI.hpp>
+#include <glog/logging.h>
 
+#include "ik/bvh_export.h"
+#include "ik/solver.h"
 #include "pipeline/commands/commands.h"
+#include "pipeline/core/config.h"
+#include "pipeline/core/error.h"
+#include "pipeline/core/npy_io.h"
 
 namespace comand {
+namespace {
+
+struct IkArgs {
+  std::string in, out;
+  std::string method = "ceres";
+};
+
+bool EndsWith(const std::string& s, const std::string& suffix) {
+  return s.size() >= suffix.size() &&
+         s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// (T, 22, 3) or (T, 66), float32 or float64, finite, T ≥ 2.
+RowMatrixXd ReadIkJoints(const std::string& path) {
+  std::vector<int64_t> shape;
+  // Finiteness is checked by CheckJoints, which names the frame and joint.
+  std::vector<double> v = ReadNpyAsDouble(path, {}, false, &shape);
+  const bool ok = (shape.size() == 3 && shape[1] == 22 && shape[2] == 3) ||
+                  (shape.size() == 2 && shape[1] == 66);
+  if (!ok) {
+    throw InputError(path,
+                     "",
+                     "expected joint positions of shape [T, 22, 3], got " +
+                         ShapeString(shape));
+  }
+  const RowMatrixXd joints = Eigen::Map<RowMatrixXd>(v.data(), shape[0], 66);
+  ik::CheckJoints(joints, path);
+  return joints;
+}
+
+void DoIk(const IkArgs& a) {
+  const bool bvh = EndsWith(a.out, ".bvh");
+  if (!bvh && !EndsWith(a.out, ".npy")) {
+    throw InputError("comand ik",
+                     "--out",
+                     "expected a .npy or .bvh path, got '" + a.out + "'");
+  }
+  CheckOneOf("comand ik", "--method", a.method, {"ceres", "analytic"});
+  ik::IkOptions options;
+  options.method = a.method;
+  const RowMatrixXd joints = ReadIkJoints(a.in);
+  const ik::IkFit fit = ik::FitMotion(joints, options, a.in);
+  if (bvh) {
+    ik::WriteFitBvh(a.out, fit.motion);
+  } else {
+    WriteNpyF32(
+        a.out, {fit.features.rows(), fit.features.cols()}, fit.features.data());
+  }
+  LOG(INFO) << "ik (" << a.method << "): " << joints.rows() << " frames, "
+            << fit.iterations << " iterations, MPJPE " << 1000.0 * fit.mpjpe
+            << " mm -> " << a.out;
+}
+
+}  // namespace
 
 void AddIkCommand(CLI::App* app) {
-  AddPending(app,
-             "ik",
-             "Joint positions -> rotations -> full 263-d features",
-             "issue #6, inverse kinematics");
+  auto args = std::make_shared<IkArgs>();
+  CLI::App* ik = app->add_subcommand(
+      "ik", "Joint positions -> rotations -> full 263-d features");
+  ik->add_option("--joints",
+                 args->in,
+                 "Joint positions .npy (T,22,3), metres, Y up, T >= 2")
+      ->required();
+  ik->add_option("--out",
+                 args->out,
+                 "Output: features .npy (T-1,263) float32, or .bvh (the "
+                 "fitted motion on the target skeleton)")
+      ->required();
+  ik->add_option("--method", args->method, "ceres | analytic");
+  ik->callback([args] { DoIk(*args); });
 }
 
 }  // namespace comand

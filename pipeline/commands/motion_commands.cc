@@ -6,6 +6,7 @@
 
 #include "pipeline/commands/commands.h"
 #include "pipeline/core/error.h"
+#include "pipeline/core/file_util.h"
 #include "pipeline/core/mocap/bvh_import.h"
 #include "pipeline/core/motion/features.h"
 #include "pipeline/core/motion/recover.h"
@@ -17,7 +18,7 @@ namespace {
 struct MotionArgs {
   std::string in, out;
   double foot_threshold = 0.002;
-  std::string mapping = "bandai";
+  std::string mapping = "auto";
   double scale = 0.01;
 };
 
@@ -67,6 +68,13 @@ void DoRecover(const MotionArgs& a) {
 void DoBvh(const MotionArgs& a) {
   mocap::BvhImportOptions options;
   options.mapping = a.mapping;
+  if (options.mapping == "auto") {
+    // Files this project writes (HumanML3D joint names, root "pelvis") read
+    // back with the humanml3d mapping; any other file as Bandai's.
+    const std::string text = ReadFile(a.in);
+    options.mapping =
+        text.find("ROOT pelvis") != std::string::npos ? "humanml3d" : "bandai";
+  }
   options.scale = a.scale;
   options.Check("comand bvh", "bvh");
   const RowMatrixXd joints = mocap::LoadBvhAsHumanMl3dJoints(a.in, options);
@@ -108,8 +116,10 @@ void AddMotionCommands(CLI::App* app) {
   bvh->add_option("--in", args->in, "BVH file")->required();
   bvh->add_option("--out", args->out, "Output joints .npy (T,22,3) float32")
       ->required();
-  bvh->add_option(
-      "--mapping", args->mapping, "Joint mapping: bandai | humanml3d");
+  bvh->add_option("--mapping",
+                  args->mapping,
+                  "Joint mapping: auto (humanml3d for a root named pelvis, "
+                  "else bandai) | bandai | humanml3d");
   bvh->add_option(
       "--scale", args->scale, "File units to metres (centimetres: 0.01)");
   bvh->callback([args] { DoBvh(*args); });

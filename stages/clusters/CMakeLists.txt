@@ -3,9 +3,13 @@
 comand_add_library(NAME comand_clusters
   SRCS
     kmeans.cc
+    kmeans_distances.cc
     label_metrics.cc
   PUBLIC_DEPS
     comand_core
   PRIVATE_DEPS
     OpenMP::OpenMP_CXX
 )
+# Distances are a multiply and an add, never contracted to an FMA, so the
+# kernels' clones and the scalar reference give the same bits (kmeans_distances.h).
+target_compile_options(comand_clusters PRIVATE -ffp-contract=off)

@@ -9,6 +9,8 @@
 #include <Eigen/Eigenvalues>
 #include <glog/logging.h>
 
+#include "ik/analytic_ik.h"
+#include "ik/bvh_export.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/file_util.h"
 #include "pipeline/core/hdf5_io.h"
@@ -155,7 +157,10 @@ constexpr int kSamplesPerCluster = 3;
 
 // For each cluster, the member windows nearest its centroid as joint
 // positions: samples/cluster_<id>_<k>.npy, [Tw, 22, 3] f32 (the store's
-// canonical joints around the window centre, edge frames repeated).
+// canonical joints around the window centre, edge frames repeated), and the
+// same window as samples/cluster_<id>_<k>.bvh on the target skeleton: the
+// analytic HumanML3D IK (ik/analytic_ik.h) is exact for the store's joints,
+// which are on that skeleton.
 void WriteSamples(const RunContext& ctx,
                   const stages::MotionStore& store,
                   const Latents& l,
@@ -191,7 +196,13 @@ void WriteSamples(const RunContext& ctx,
       std::snprintf(file, sizeof(file), "cluster_%02d_%d.npy", c, s);
       WriteNpyF32((dir / file).string(), {tw, 22, 3}, window.data());
       report->outputs.push_back(std::string("samples/") + file);
+      std::string bvh = file;
+      bvh.replace(bvh.size() - 4, 4, ".bvh");
+      ik::WriteFitBvh((dir / bvh).string(),
+                      ik::AnalyticIk(window.cast<double>()));
+      report->outputs.push_back("samples/" + bvh);
       index.push_back({{"file", std::string("samples/") + file},
+                       {"bvh", "samples/" + bvh},
                        {"cluster", c},
                        {"name", names[c].name},
                        {"motion", store.motions[l.motion[w]].name},
@@ -211,7 +222,7 @@ class ClustersStage : public Stage {
         window_length_(static_cast<int>(
             stages::ReadPaeOptions(config.Section("pae")).window_length)) {}
   const char* Name() const override { return "clusters"; }
-  std::string CodeVersion() const override { return "1"; }
+  std::string CodeVersion() const override { return "2"; }
   Json Params() const override {
     return {{"k", options_.kmeans.k},
             {"n_init", options_.kmeans.n_init},

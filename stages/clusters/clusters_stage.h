@@ -13,7 +13,9 @@
 //   tsne.png      t-SNE coloured by cluster; tsne_labels.png by label
 //   samples/      per cluster the 3 windows nearest its centroid as joint
 //                 positions cluster_<id>_<k>.npy [Tw, 22, 3] f32 (render with
-//                 tools/render_motion.py), listed in samples/index.json
+//                 tools/render_motion.py) and cluster_<id>_<k>.bvh on the
+//                 target skeleton (opens in Blender), listed in
+//                 samples/index.json
 
 #include <memory>
 #include <string>

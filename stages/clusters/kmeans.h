@@ -6,7 +6,10 @@
 //
 // Data are float32; centroid sums, inertia and all reductions are float64 over
 // fixed chunks of points in index order, so results are the same bits for any
-// thread count (style.md §11).
+// thread count (style.md §11). Distances (SquaredDistance) are computed by the
+// blocked SIMD kernels of kmeans_distances.h, 16 points against a tile of
+// centres at a time, for the seeding's candidate trials and for every full
+// assignment; they reproduce the scalar definition bit for bit on any CPU.
 
 #include <cstdint>
 #include <vector>
@@ -15,6 +18,7 @@
 
 #include "pipeline/core/config.h"
 #include "pipeline/core/eigen_types.h"
+#include "stages/clusters/kmeans_distances.h"
 
 namespace comand::clusters {
 
@@ -40,6 +44,11 @@ struct KMeansResult {
   double inertia = 0.0;             // sum of squared distances to centroids
   int iterations = 0;               // Lloyd iterations of the best restart
   int best_init = 0;                // index r of the best restart
+  // Wall seconds per phase, summed over restarts (profiling only; not part
+  // of the deterministic result; LloydFromCentroids fills the last two).
+  double seeding_seconds = 0.0;       // k-means++
+  double first_assign_seconds = 0.0;  // first full assignment and its sums
+  double lloyd_seconds = 0.0;         // the other Lloyd iterations
 };
 
 // Clusters the rows of `x` ([N, d] f32, N >= k) with options.n_init restarts
@@ -62,27 +71,6 @@ RowMatrixXf KMeansPlusPlus(const RowMatrixXf& x,
 KMeansResult LloydFromCentroids(const RowMatrixXf& x,
                                 const RowMatrixXf& initial_centroids,
                                 const KMeansOptions& options);
-
-// Squared Euclidean distance between two float rows of length d, accumulated
-// in float in a fixed order (8 partial sums, then the tail). Every distance
-// of this module goes through it, so a reference can reproduce the bits.
-inline float SquaredDistance(const float* a, const float* b, int d) {
-  float acc[8] = {0.f, 0.f, 0.f, 0.f, 0.f, 0.f, 0.f, 0.f};
-  int i = 0;
-  for (; i + 8 <= d; i += 8) {
-    for (int l = 0; l < 8; ++l) {
-      const float t = a[i + l] - b[i + l];
-      acc[l] += t * t;
-    }
-  }
-  float tail = 0.f;
-  for (; i < d; ++i) {
-    const float t = a[i] - b[i];
-    tail += t * t;
-  }
-  return ((acc[0] + acc[4]) + (acc[1] + acc[5])) +
-         ((acc[2] + acc[6]) + (acc[3] + acc[7])) + tail;
-}
 
 // Per-dimension statistics of a z-scoring: x' = (x - mean) / std.
 struct ZScoreStats {

@@ -2,33 +2,40 @@
 // The motion store: the ingest stage's output and every later stage's
 // source of motions (architecture.md §1). One HDF5 file, `ingest/motions.h5`:
 //
-//   /motions/name           [M] str   motion id ("012314", "M012314",
-//                                     "dataset-1_walk_normal_001@1",
-//                                     "walk-0007")
-//   /motions/source         [M] str   file it came from (or
-//   "synthetic:<action>:<seed>") /motions/split          [M] i32   0 train, 1
-//   val, 2 test /motions/mirrored       [M] u8    1 for a mirrored copy
-//   /motions/mirror_of      [M] i32   index of the original of a mirrored copy,
-//   else -1 /motions/content        [M] i32   content/action label index into
-//   /labels/content, or -1 /motions/style          [M] i32   style label index
-//   into /labels/style, or -1 /motions/verb           [M] i32   coarse verb
-//   index into /labels/verb, or -1 /motions/step_frequency [M] f32 generator's
-//   step frequency (Hz) for synthetic
-//                                     locomotion, NaN otherwise
-//   /motions/frame_offset   [M+1] i64 motion m owns rows [offset[m],
-//   offset[m+1]) /joints                 [F, 66] f32  per frame the 22 joint
-//   positions (m, Y up):
-//                                     recover_from_ric of the features,
-//                                     canonical (frame 0 faces +Z at the
-//                                     origin), exactly as HumanML3D's
-//                                     new_joints; row r = frame r
-//   /features               [F, 263] f32 HumanML3D features, the same frames
-//   /captions/motion        [C] i32   motion index of each caption
-//   /captions/text          [C] str   caption
-//   /captions/tokens        [C] str   "word/POS word/POS ..." (HumanML3D
-//   format) /captions/start, /end   [C] f32   seconds within the motion (0, 0 =
-//   whole) /labels/content, /labels/style, /labels/verb   [L] str  label names
-//   /stats/mean, /stats/std [263] f32 normalisation statistics (models.md §0)
+//   /motions/name           [M] str  motion id ("012314", "M012314",
+//                                    "dataset-1_walk_normal_001@1",
+//                                    "walk-0007")
+//   /motions/source         [M] str  file it came from (or
+//                                    "synthetic:<action>:<seed>")
+//   /motions/split          [M] i32  0 train, 1 val, 2 test
+//   /motions/mirrored       [M] u8   1 for a mirrored copy
+//   /motions/mirror_of      [M] i32  index of the original of a mirrored
+//                                    copy, else -1
+//   /motions/content        [M] i32  content/action label index into
+//                                    /labels/content, or -1
+//   /motions/style          [M] i32  style label index into /labels/style,
+//                                    or -1
+//   /motions/verb           [M] i32  coarse verb index into /labels/verb,
+//                                    or -1
+//   /motions/step_frequency [M] f32  generator's step frequency (Hz) for
+//                                    synthetic locomotion, NaN otherwise
+//   /motions/frame_offset   [M+1] i64 motion m owns rows
+//                                    [offset[m], offset[m+1])
+//   /joints                 [F, 66] f32 per frame the 22 joint positions
+//                                    (m, Y up): recover_from_ric of the
+//                                    features, canonical (frame 0 faces +Z
+//                                    at the origin), exactly as HumanML3D's
+//                                    new_joints; row r = frame r
+//   /features               [F, 263] f32 HumanML3D features, same frames
+//   /captions/motion        [C] i32  motion index of each caption
+//   /captions/text          [C] str  caption
+//   /captions/tokens        [C] str  "word/POS word/POS ..." (HumanML3D
+//                                    format)
+//   /captions/start, /end   [C] f32  seconds within the motion (0, 0 =
+//                                    whole)
+//   /labels/content, /labels/style, /labels/verb  [L] str  label names
+//   /stats/mean, /stats/std [263] f32 normalisation statistics (models.md
+//                                    §0)
 //   attributes on "/": source (synthetic|bvh|humanml3d), config (merged YAML)
 //
 // A motion's joints and features have the same number of rows T' (the

@@ -13,12 +13,19 @@ target_precompile_headers(comand_torch_pch PRIVATE
 
 comand_add_library(NAME comand_torch
   SRCS
+    generate_stage.cc
+    l2m_model.cc
+    l2m_stage.cc
+    l2m_train.cc
     latents_stage.cc
     pae_data.cc
     pae_model.cc
     pae_stage.cc
     pae_train.cc
+    t2l_model.cc
+    t2l_stage.cc
     torch_runtime.cc
+    transformer_blocks.cc
   PUBLIC_DEPS
     comand_core
     comand_stages
@@ -33,5 +40,6 @@ set_target_properties(comand_torch_plugin PROPERTIES
   OUTPUT_NAME comand_torch
   LIBRARY_OUTPUT_DIRECTORY ${PROJECT_BINARY_DIR})
 target_link_libraries(comand_torch_plugin PRIVATE comand_torch)
+target_link_libraries(comand_torch_plugin PRIVATE comand_eval_torch)
 target_compile_options(comand_torch_plugin PRIVATE -Wall -Wextra)
 target_precompile_headers(comand_torch_plugin REUSE_FROM comand_torch_pch)

@@ -4,9 +4,15 @@
 #include <torch/cuda.h>
 #include <torch/version.h>
 
+#include "eval/torch/evaluate_stage.h"
+#include "eval/torch/evaluator_model.h"
+#include "eval/torch/evaluator_stage.h"
 #include "pipeline/core/error.h"
 #include "pipeline/torch_plugin_api.h"
+#include "stages/torch/generate_stage.h"
+#include "stages/torch/l2m_stage.h"
 #include "stages/torch/pae_stage.h"
+#include "stages/torch/t2l_stage.h"
 #include "stages/torch/torch_runtime.h"
 
 namespace comand {
@@ -31,6 +37,11 @@ StageReport RunStage(const std::string& name, const RunContext& context) {
   try {
     if (name == "pae") return torch_stages::RunPaeStage(context);
     if (name == "latents") return torch_stages::RunLatentsStage(context);
+    if (name == "l2m") return torch_stages::RunL2mStage(context);
+    if (name == "t2l") return torch_stages::RunT2lStage(context);
+    if (name == "generate") return torch_stages::RunGenerateStage(context);
+    if (name == "evaluator") return eval_torch::RunEvaluatorStage(context);
+    if (name == "evaluate") return eval_torch::RunEvaluateStage(context);
   } catch (const c10::Error& e) {
     // A libtorch error inside a stage: report it as an input problem of the
     // stage (shapes and files come from the run), without the C++ backtrace.
@@ -41,12 +52,35 @@ StageReport RunStage(const std::string& name, const RunContext& context) {
   throw NotAvailableError("the torch plugin has no stage '" + name + "'");
 }
 
+void Embed(const EmbedRequest& request) {
+  torch_stages::SetTorchThreads(request.threads);
+  eval_torch::EmbedFiles files;
+  files.weights = request.weights;
+  files.motions = request.motions;
+  files.m_lens = request.m_lens;
+  files.motion_out = request.motion_out;
+  files.words = request.words;
+  files.pos = request.pos;
+  files.cap_lens = request.cap_lens;
+  files.text_out = request.text_out;
+  files.batch_size = request.batch_size;
+  files.device = request.device;
+  try {
+    eval_torch::RunEmbed(files);
+  } catch (const c10::Error& e) {
+    throw InputError(request.weights,
+                     "",
+                     std::string("libtorch: ") + e.what_without_backtrace());
+  }
+}
+
 const TorchPluginApi kApi = {kTorchPluginAbiVersion,
                              &LibtorchVersion,
                              &Configure,
                              &NumThreads,
                              &CudaAvailable,
-                             &RunStage};
+                             &RunStage,
+                             &Embed};
 
 }  // namespace
 }  // namespace comand

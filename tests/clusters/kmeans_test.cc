@@ -189,6 +189,48 @@ TEST(KMeans, HamerlyMatchesPlainLloyd) {
   }
 }
 
+// The same on points far from the origin (|x| ~ 1e3, spread ~ 1): direct
+// differences keep the distances accurate, so the bounds stay valid.
+TEST(KMeans, HamerlyMatchesPlainLloydFarFromTheOrigin) {
+  std::vector<int32_t> truth;
+  RowMatrixXf x = Blobs(10, 300, 4, 2.5, 1.0, 6, &truth);
+  x.array() += 1000.f;
+  KMeansOptions options;
+  options.threads = 2;
+  const RowMatrixXf init = KMeansPlusPlus(x, 8, 7, 2);
+  const KMeansResult fast = LloydFromCentroids(x, init, options);
+  const KMeansResult plain = PlainLloyd(x, init, options.max_iter, options.tol);
+  EXPECT_EQ(fast.assignment, plain.assignment);
+  EXPECT_EQ(fast.iterations, plain.iterations);
+  EXPECT_TRUE(fast.centroids == plain.centroids);
+  EXPECT_GT(fast.iterations, 3);
+}
+
+// Seeding and the first (blocked, full) assignment alone, on a size that is
+// neither a multiple of the 16-point blocks nor of the 4096-point chunks.
+TEST(KMeansPlusPlus, SameBitsForOneAndTwoThreads) {
+  std::vector<int32_t> truth;
+  const RowMatrixXf x = Blobs(7, 1286, 5, 3.0, 1.0, 8, &truth);  // 9002 rows
+  const RowMatrixXf a = KMeansPlusPlus(x, 11, 3, 1);
+  const RowMatrixXf b = KMeansPlusPlus(x, 11, 3, 2);
+  EXPECT_TRUE(a == b);
+  // The centres are distinct rows of x.
+  for (int i = 0; i < 11; ++i) {
+    for (int j = i + 1; j < 11; ++j) EXPECT_FALSE(a.row(i) == a.row(j));
+  }
+  KMeansOptions options;
+  options.max_iter = 1;
+  options.threads = 1;
+  const KMeansResult one = LloydFromCentroids(x, a, options);
+  options.threads = 2;
+  const KMeansResult two = LloydFromCentroids(x, a, options);
+  EXPECT_EQ(one.assignment, two.assignment);
+  EXPECT_TRUE(one.centroids == two.centroids);
+  EXPECT_EQ(one.inertia, two.inertia);
+  const KMeansResult plain = PlainLloyd(x, a, 1, options.tol);
+  EXPECT_EQ(one.assignment, plain.assignment);
+}
+
 TEST(KMeans, HandlesMoreClustersThanDistinctPoints) {
   RowMatrixXf x(40, 2);
   for (int i = 0; i < 40; ++i) {

@@ -11,6 +11,7 @@ comand_add_test(NAME comand_pipeline_tests LABEL pipeline
     manifold_test.cc
     motion_command_test.cc
     runner_test.cc
+    smoke_gates_test.cc
   DEPS comand_fake_stages comand_stages comand_testing_data)
 add_dependencies(comand_pipeline_tests comand comand_fake_pipeline)
 if(TARGET comand_torch_plugin)

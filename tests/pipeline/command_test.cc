@@ -47,10 +47,8 @@ TEST(Command, TorchInfoRejectsUnavailableCuda) {
 }
 
 TEST(Command, UnbuiltSubcommandsSaySoAndFail) {
-  for (const char* sub :
-       {"ik --joints a.npy --out b.npy",
-        "metrics --text t.npy --motion m.npy",
-        "generate --run r --text hi --seconds 2 --out x.npy"}) {
+  for (const char* sub : {"generate --run r --text hi --seconds 2 --out x.npy",
+                          "compose --run r --timeline kick@0-2 --out x.npy"}) {
     const testing::CommandResult r = RunComand(sub);
     EXPECT_NE(r.status, 0) << sub;
     EXPECT_NE(r.output.find("not built in this version"), std::string::npos)

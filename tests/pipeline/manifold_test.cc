@@ -1,6 +1,7 @@
 // The manifold stages (windows -> pae -> latents) end to end through the
 // `comand` binary, which opens the torch plugin.
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <random>
@@ -11,6 +12,7 @@
 #include "pipeline/core/file_util.h"
 #include "pipeline/core/hdf5_io.h"
 #include "pipeline/core/json_io.h"
+#include "pipeline/core/npy_io.h"
 #include "stages/ingest/motion_store.h"
 #include "stages/windows/windows.h"
 #include "tests/testing/humanml3d_folder.h"
@@ -234,6 +236,26 @@ TEST(Clusters, SmokeReportTableAndPictures) {
   EXPECT_EQ(h.Shape("/centroids"), (std::vector<int64_t>{12, 12}));
   const std::string png = ReadFile(work + "/clusters/tsne.png");
   EXPECT_EQ(png.substr(1, 3), "PNG");
+  // Samples: every listed window as .npy joints and as a .bvh on the
+  // target skeleton that reads back to the same positions.
+  const Json samples = ReadJson(work + "/clusters/samples/index.json");
+  ASSERT_GE(samples.size(), 12u);
+  const std::string npy =
+      work + "/clusters/" + samples[0]["file"].get<std::string>();
+  const std::string bvh =
+      work + "/clusters/" + samples[0]["bvh"].get<std::string>();
+  const auto back =
+      testing::RunComand("-q bvh --in " + bvh + " --out " + work + "/back.npy");
+  ASSERT_EQ(back.status, 0) << back.output;
+  std::vector<int64_t> sa, sb;
+  const std::vector<float> a = ReadNpyAsFloat(npy, {-1, 22, 3}, true, &sa);
+  const std::vector<float> b =
+      ReadNpyAsFloat(work + "/back.npy", {-1, 22, 3}, true, &sb);
+  ASSERT_EQ(sa, sb);
+  float worst = 0;
+  for (size_t i = 0; i < a.size(); ++i)
+    worst = std::max(worst, std::abs(a[i] - b[i]));
+  EXPECT_LT(worst, 1e-4f) << "BVH sample does not reproduce its joints (m)";
 }
 
 }  // namespace

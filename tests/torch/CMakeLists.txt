@@ -1,8 +1,11 @@
 # comand_torch_tests: the libtorch stages (style.md §12); reuses the torch PCH.
 comand_add_test(NAME comand_torch_tests LABEL torch
   SRCS
+    dual_stages_test.cc
+    l2m_test.cc
     pae_model_test.cc
     pae_train_test.cc
+    transformer_blocks_test.cc
   DEPS comand_torch)
 # REUSE_FROM needs the PCH owner's flags, -fPIC included (style.md §13);
 # the POSITION_INDEPENDENT_CODE property would give an executable -fPIE.

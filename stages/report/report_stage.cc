@@ -1,0 +1,172 @@
+#include "stages/report/report_stage.h"
+
+#include <chrono>
+#include <ctime>
+#include <filesystem>
+#include <fstream>
+
+#include <glog/logging.h>
+
+#include "pipeline/core/error.h"
+#include "pipeline/core/file_util.h"
+#include "pipeline/core/sha256.h"
+#include "stages/report/gates.h"
+#include "stages/report/table3.h"
+
+namespace comand::report {
+namespace fs = std::filesystem;
+namespace {
+
+std::string UtcNow() {
+  const std::time_t now =
+      std::chrono::system_clock::to_time_t(std::chrono::system_clock::now());
+  std::tm tm{};
+  gmtime_r(&now, &tm);
+  char buf[32];
+  std::strftime(buf, sizeof(buf), "%Y-%m-%dT%H:%M:%SZ", &tm);
+  return buf;
+}
+
+Json Headline(const Json& metrics) {
+  Json rows = Json::object();
+  for (const auto& [key, row] : metrics.items()) {
+    if (!row.is_object() || !row.contains("r_precision")) continue;
+    Json h = Json::object();
+    for (const char* k : {"r_precision",
+                          "fid",
+                          "diversity",
+                          "matching_score",
+                          "multimodality"}) {
+      if (row.contains(k)) h[k] = row[k];
+    }
+    rows[key] = h;
+  }
+  return rows;
+}
+
+Json ClustersSummary(const Json& c) {
+  Json s = Json::object();
+  for (const char* k : {"k",
+                        "n_windows",
+                        "inertia",
+                        "label",
+                        "nmi",
+                        "ari",
+                        "purity",
+                        "nmi_verb",
+                        "ablation"}) {
+    if (c.contains(k)) s[k] = c[k];
+  }
+  return s;
+}
+
+class ReportStage : public Stage {
+ public:
+  explicit ReportStage(const Config& config)
+      : options_(ReadReportOptions(config.Section("report"))),
+        config_path_(config.path()) {
+    // A missing file fails the stage when it runs, not the whole config:
+    // `status` and runs that stop earlier work from any directory.
+    if (!options_.gates.empty() && fs::exists(options_.gates)) {
+      gates_ = ReadGates(options_.gates);
+      gates_hash_ = Sha256File(options_.gates);
+    }
+  }
+  const char* Name() const override { return "report"; }
+  std::string CodeVersion() const override { return "1"; }
+  // The gates file's content (not its path) decides the outputs.
+  Json Params() const override { return {{"gates_sha256", gates_hash_}}; }
+  StageReport Run(const RunContext& ctx) override;
+
+ private:
+  ReportOptions options_;
+  std::string config_path_;
+  std::vector<Gate> gates_;
+  std::string gates_hash_;
+};
+
+StageReport ReportStage::Run(const RunContext& ctx) {
+  if (!options_.gates.empty() && gates_hash_.empty())
+    throw InputError(options_.gates,
+                     "report.gates",
+                     "no such file (relative paths resolve against the "
+                     "current directory)");
+  const std::string metrics_path =
+      (ctx.InputDir("evaluate") / "metrics.json").string();
+  const Json metrics = ReadJson(metrics_path);
+  const Json clusters =
+      ReadJson((ctx.InputDir("clusters") / "report.json").string());
+
+  StageReport report;
+  WriteFileAtomic((ctx.stage_dir / "table3.md").string(),
+                  FormatTable3(metrics, metrics_path));
+  report.outputs.push_back("table3.md");
+  const fs::path table1 = ctx.InputDir("clusters") / "report.md";
+  WriteFileAtomic((ctx.stage_dir / "table1.md").string(),
+                  ReadFile(table1.string()));
+  report.outputs.push_back("table1.md");
+
+  // Gates, each against its stage's report.
+  std::vector<GateResult> results;
+  Json gates_json = Json::array();
+  std::string failures;
+  for (const Gate& g : gates_) {
+    const fs::path file = ctx.InputDir(g.stage) / g.file;
+    GateResult r;
+    if (!fs::exists(file)) {
+      r.gate = g;
+      r.message = g.name + ": " + file.string() + " does not exist";
+    } else {
+      r = CheckGate(g, ReadJson(file.string()));
+    }
+    LOG(INFO) << "report: gate " << (r.passed ? "passed: " : "FAILED: ")
+              << r.message;
+    if (!r.passed) failures += (failures.empty() ? "" : "; ") + r.message;
+    gates_json.push_back(GateResultJson(r));
+    results.push_back(r);
+  }
+  const bool passed = failures.empty();
+  const Json out = {{"table3", metrics},
+                    {"clusters", ClustersSummary(clusters)},
+                    {"gates", gates_json},
+                    {"passed", passed}};
+  WriteJson((ctx.stage_dir / "report.json").string(), out);
+  report.outputs.push_back("report.json");
+
+  // One history line per run (appended; a log, not an output).
+  Json line = {{"finished", UtcNow()},
+               {"config", config_path_},
+               {"passed", passed},
+               {"rows", Headline(metrics)}};
+  Json values = Json::object();
+  for (const GateResult& r : results) values[r.gate.name] = r.value;
+  line["gates"] = values;
+  if (clusters.contains("nmi")) line["clusters_nmi"] = clusters["nmi"];
+  {
+    std::ofstream history(ctx.work_dir / "history.jsonl", std::ios::app);
+    history << line.dump() << "\n";
+    if (!history)
+      LOG(WARNING) << "report: cannot append to "
+                   << (ctx.work_dir / "history.jsonl").string();
+  }
+  if (!passed) throw InputError(options_.gates, "gates", "failed: " + failures);
+  report.num_items = static_cast<int64_t>(results.size());
+  report.summary = {{"gates", static_cast<int64_t>(results.size())},
+                    {"passed", passed}};
+  return report;
+}
+
+}  // namespace
+
+ReportOptions ReadReportOptions(const ConfigNode& n) {
+  ReportOptions o;
+  n.Read("gates", &o.gates);
+  n.RejectUnknownKeys({"gates"});
+  return o;
+}
+
+std::unique_ptr<Stage> MakeReportStage(const Config& config) {
+  return std::make_unique<ReportStage>(config);
+}
+
+}  // namespace comand::report

@@ -1,0 +1,35 @@
+#pragma once
+// The `report` stage (architecture.md §1): the paper's tables of this run and
+// the metric gates of continuous evaluation. Reads evaluate/metrics.json,
+// clusters/report.json and clusters/report.md (and, for gates, any upstream
+// stage's JSON report). Outputs in report/:
+//   table3.md    Table 3: our rows, then the published rows apart
+//   table1.md    Table 1: the cluster table and ablation (clusters/report.md)
+//   report.json  {"table3": metrics.json, "clusters": {k, n_windows, label,
+//                nmi, ari, purity, nmi_verb, ablation}, "gates": [{name,
+//                metric, value, min, max, passed, message}], "passed"}
+// Each run also appends one JSON line to WORKDIR/history.jsonl (time,
+// config, gate values, the rows' headline metrics) so trends can be plotted;
+// the history is a log, not an output: no hash covers it.
+//
+// Options (config section `report`):
+//   gates: FILE   a gates file (stages/report/gates.h); "" = no gates. When a
+//                 gate fails, the stage fails with one line per failed gate
+//                 naming the metric, the gate and the value (after writing
+//                 the history line), so `comand run` exits non-zero.
+
+#include <memory>
+#include <string>
+
+#include "pipeline/stage.h"
+
+namespace comand::report {
+
+struct ReportOptions {
+  std::string gates;  // path of the gates file, "" for none
+};
+ReportOptions ReadReportOptions(const ConfigNode& node);
+
+std::unique_ptr<Stage> MakeReportStage(const Config& config);
+
+}  // namespace comand::report
