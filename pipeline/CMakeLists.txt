@@ -22,6 +22,7 @@ comand_add_library(NAME comand_commands
     commands/metrics_command.cc
     commands/motion_commands.cc
     commands/pending_commands.cc
+    commands/synthesis_commands.cc
     commands/torch_info_command.cc
   PUBLIC_DEPS
     comand_pipeline

@@ -11,11 +11,12 @@
 #include <cstdint>
 #include <string>
 
+#include "pipeline/core/eigen_types.h"
 #include "pipeline/stage.h"
 
 namespace comand {
 
-constexpr int kTorchPluginAbiVersion = 3;
+constexpr int kTorchPluginAbiVersion = 4;
 
 // The inputs of `comand embed` (architecture.md §2): .npy paths; the four
 // text paths are all empty or all set.
@@ -24,6 +25,19 @@ struct EmbedRequest {
   std::string words, pos, cap_lens, text_out;
   int64_t batch_size = 256;  // rows per forward pass
   int threads = 0;           // libtorch intra-op threads (0 = all cores)
+  std::string device = "cpu";
+};
+
+// The inputs of `comand generate` and `comand compose` (architecture.md §2):
+// exactly one of `text` (with `seconds`) and `timeline` is set.
+struct SynthesisRequest {
+  std::string run_dir;   // a `comand run` work directory
+  std::string text;      // generate: the caption
+  double seconds = 0;    // generate: J = round half up, ≥ 1
+  std::string timeline;  // compose: the SPEC (stages/matching/timeline.h)
+  bool match = false;    // nearest-neighbour matching of the T2L latents
+  uint64_t seed = 0;     // compose: the cluster member draws
+  int threads = 0;       // libtorch intra-op threads (0 = all cores)
   std::string device = "cpu";
 };
 
@@ -47,6 +61,10 @@ struct TorchPluginApi {
   // inputs and writes the embeddings (eval/torch/evaluator_model.h). Throws
   // InputError naming the file and the problem.
   void (*embed)(const EmbedRequest& request);
+  // `comand generate` / `comand compose`: the joint positions [20·J, 66] of
+  // the request (stages/torch/synthesis.h Synthesize). Throws InputError
+  // naming the file or option and the problem.
+  RowMatrixXf (*synthesize)(const SynthesisRequest& request);
 };
 
 }  // namespace comand

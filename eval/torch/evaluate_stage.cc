@@ -360,11 +360,16 @@ StageReport RunEvaluateStage(const RunContext& ctx) {
       row["multimodality_set"] = {{"texts", mm_groups},
                                   {"repeats", mm_repeats}};
       row["per_replication"]["multimodality"] = multimodality;
-    } else {
+    } else if (name == generate::kVariantPlain) {
       // A deterministic generator: every repeat is the same motion.
       row["multimodality"] = 0.0;
       row["multimodality_ci"] = 0.0;
       row["deterministic"] = true;
+    } else {
+      // generate.multimodality was off: no stochastic draws to measure.
+      row["multimodality"] = 0.0;
+      row["multimodality_ci"] = 0.0;
+      row["multimodality_measured"] = false;
     }
     metrics[name] = row;
   }

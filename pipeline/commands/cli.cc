@@ -25,6 +25,7 @@ int RunCommand(int argc, char** argv) {
   AddGraphCommands(&app);
   AddMotionCommands(&app);
   AddPendingCommands(&app);
+  AddSynthesisCommands(&app);
   AddIkCommand(&app);
   AddMetricsCommand(&app);
   AddEmbedCommand(&app);

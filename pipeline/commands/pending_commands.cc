@@ -20,13 +20,8 @@ void AddPending(CLI::App* app,
   sub->callback([message] { throw NotAvailableError(message); });
 }
 
-void AddPendingCommands(CLI::App* app) {
-  AddPending(
-      app, "generate", "Text -> motion (.npy or .bvh)", "issue #8, synthesis");
-  AddPending(app,
-             "compose",
-             "A timeline of actions -> one motion",
-             "issue #8, synthesis");
+void AddPendingCommands(CLI::App*) {
+  // None pending: generate and compose are synthesis_commands.cc.
 }
 
 }  // namespace comand

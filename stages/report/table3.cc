@@ -62,7 +62,10 @@ Table3Row OurRow(const std::string& method,
   out.cells.push_back(Cell(row, "fid", source, method));
   out.cells.push_back(Cell(row, "matching_score", source, method));
   out.cells.push_back(Cell(row, "diversity", source, method));
-  if (row.contains("multimodality")) {
+  if (row.contains("multimodality") &&
+      !row.value("multimodality_measured", true)) {
+    out.cells.push_back("not measured");
+  } else if (row.contains("multimodality")) {
     std::string mm = Cell(row, "multimodality", source, method);
     if (row.value("deterministic", false)) mm += " (deterministic)";
     out.cells.push_back(mm);

@@ -22,6 +22,7 @@ comand_add_library(NAME comand_torch
     pae_model.cc
     pae_stage.cc
     pae_train.cc
+    synthesis.cc
     t2l_model.cc
     t2l_stage.cc
     torch_runtime.cc

@@ -10,7 +10,6 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/logging.h"
-#include "pipeline/core/motion/recover.h"
 #include "stages/evaluate/test_items.h"
 #include "stages/generate/generate_options.h"
 #include "stages/generate/generation_cache.h"
@@ -19,6 +18,7 @@
 #include "stages/t2l/t2l_options.h"
 #include "stages/torch/l2m_model.h"
 #include "stages/torch/l2m_stage.h"
+#include "stages/torch/synthesis.h"
 #include "stages/torch/t2l_model.h"
 #include "stages/torch/torch_runtime.h"
 #include "stages/windows/windows.h"
@@ -29,20 +29,11 @@ namespace {
 using generate::CacheKey;
 using generate::CacheVariant;
 
-constexpr int kMotionDims = 67;
-
 RowMatrixXf ToMatrix(const torch::Tensor& t) {
   const torch::Tensor c = t.to(torch::kCPU).to(torch::kFloat32).contiguous();
   RowMatrixXf m(c.size(0), c.size(1));
   std::copy_n(c.data_ptr<float>(), m.size(), m.data());
   return m;
-}
-
-torch::Tensor ToTensor(const RowMatrixXf& m) {
-  return torch::from_blob(const_cast<float*>(m.data()),
-                          {m.rows(), m.cols()},
-                          torch::kFloat32)
-      .clone();
 }
 
 // Everything one key needs, shared by the variants.
@@ -63,15 +54,7 @@ struct Generator {
   RowMatrixXf Joints(const RowMatrixXf& latents,
                      int length,
                      const std::string& source) {
-    const RowMatrixXf x =
-        ToMatrix(DecodeLatents(l2m, ToTensor(latents).to(device), length + 1));
-    CHECK_EQ(x.cols(), kMotionDims);
-    RowMatrixXf features = RowMatrixXf::Zero(x.rows(), 263);
-    const Eigen::RowVectorXf mean = store->mean.head(kMotionDims).transpose();
-    const Eigen::RowVectorXf std_dev = store->std.head(kMotionDims).transpose();
-    features.leftCols(kMotionDims) =
-        (x.array().rowwise() * std_dev.array()).rowwise() + mean.array();
-    return motion::RecoverFromRic(features, source);
+    return LatentsToJoints(l2m, latents, length + 1, *store, device, source);
   }
 };
 

@@ -12,6 +12,7 @@
 #include "stages/torch/generate_stage.h"
 #include "stages/torch/l2m_stage.h"
 #include "stages/torch/pae_stage.h"
+#include "stages/torch/synthesis.h"
 #include "stages/torch/t2l_stage.h"
 #include "stages/torch/torch_runtime.h"
 
@@ -74,13 +75,25 @@ void Embed(const EmbedRequest& request) {
   }
 }
 
+RowMatrixXf Synthesize(const SynthesisRequest& request) {
+  torch_stages::SetTorchThreads(request.threads);
+  try {
+    return torch_stages::Synthesize(request);
+  } catch (const c10::Error& e) {
+    throw InputError(request.run_dir,
+                     "",
+                     std::string("libtorch: ") + e.what_without_backtrace());
+  }
+}
+
 const TorchPluginApi kApi = {kTorchPluginAbiVersion,
                              &LibtorchVersion,
                              &Configure,
                              &NumThreads,
                              &CudaAvailable,
                              &RunStage,
-                             &Embed};
+                             &Embed,
+                             &Synthesize};
 
 }  // namespace
 }  // namespace comand

@@ -46,14 +46,15 @@ TEST(Command, TorchInfoRejectsUnavailableCuda) {
   EXPECT_NE(r.output.find("device"), std::string::npos) << r.output;
 }
 
-TEST(Command, UnbuiltSubcommandsSaySoAndFail) {
-  for (const char* sub : {"generate --run r --text hi --seconds 2 --out x.npy",
-                          "compose --run r --timeline kick@0-2 --out x.npy"}) {
-    const testing::CommandResult r = RunComand(sub);
-    EXPECT_NE(r.status, 0) << sub;
-    EXPECT_NE(r.output.find("not built in this version"), std::string::npos)
-        << r.output;
-  }
+TEST(Command, SynthesisCommandsNeedARun) {
+  const testing::CommandResult r =
+      RunComand("generate --text hi --seconds 2 --out x.npy");
+  EXPECT_NE(r.status, 0);
+  EXPECT_NE(r.output.find("--run"), std::string::npos) << r.output;
+  const testing::CommandResult c = RunComand(
+      "compose --run /nonexistent/run --timeline kick@0-2 --out x.npy");
+  EXPECT_NE(c.status, 0);
+  EXPECT_NE(c.output.find("not a directory"), std::string::npos) << c.output;
 }
 
 TEST(Command, EverySubcommandHasHelp) {

@@ -102,6 +102,17 @@ TEST(Table3, OursAndPublishedAreSeparateTables) {
   EXPECT_NE(md.find("pool 8 (chance top-3 = 3/8)"), std::string::npos);
 }
 
+TEST(Table3, UnmeasuredMultimodalityIsSaid) {
+  Json m = Metrics();
+  m["comand_matched"] = m["comand"];
+  m["comand_matched"].erase("deterministic");
+  m["comand_matched"]["multimodality_measured"] = false;
+  const std::string md = FormatTable3(m, "metrics.json");
+  EXPECT_NE(md.find("| COMAND, after matching (this run) |"),
+            std::string::npos);
+  EXPECT_NE(md.find("| not measured |"), std::string::npos) << md;
+}
+
 TEST(Table3, MissingMetricIsNamed) {
   Json m = Metrics();
   m["real"].erase("fid");

@@ -11,3 +11,11 @@ comand_add_test(NAME comand_torch_tests LABEL torch
 # the POSITION_INDEPENDENT_CODE property would give an executable -fPIE.
 target_compile_options(comand_torch_tests PRIVATE -fPIC)
 target_precompile_headers(comand_torch_tests REUSE_FROM comand_torch_pch)
+
+# `comand generate` / `comand compose` end to end on one shared smoke run
+# (the binary and its plugin; no libtorch in the test itself).
+comand_add_test(NAME comand_synthesis_tests LABEL torch TIMEOUT 900
+  SRCS
+    synthesis_test.cc
+  DEPS comand_core)
+add_dependencies(comand_synthesis_tests comand comand_torch_plugin)
