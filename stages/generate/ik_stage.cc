@@ -62,6 +62,7 @@ StageReport IkStage::Run(const RunContext& ctx) {
     Progress progress("ik " + name, static_cast<int64_t>(motions.size()));
     const std::vector<ik::IkFit> fits =
         ik::FitMotions(motions, options_, ctx.num_threads, sources);
+    progress.Update(static_cast<int64_t>(fits.size()));
     progress.Finish();
     CacheVariant features;
     double sum = 0, worst = 0, iterations = 0;
