@@ -20,9 +20,32 @@ if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER ${CCACHE_PROGRAM})
 endif()
 
+# ASan+UBSan for the unit tests (make test-asan): UB aborts the test instead
+# of printing and going on. Under ASan, Eigen stops trusting malloc's 16-byte
+# alignment and stores an offset before each block, while the uninstrumented
+# Ceres frees the Eigen matrices it hands us with plain free() (and we free
+# its): heap-buffer-overflow in handmade_aligned_free. ASan's malloc is
+# 16-byte aligned on x86-64, so keep Eigen allocating as Ceres does.
+set(COMAND_SANITIZER_EIGEN_DEFINE EIGEN_MALLOC_ALREADY_ALIGNED=1)
 if(COMAND_SANITIZE)
-  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer)
-  add_link_options(-fsanitize=address,undefined)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer
+    -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined)
+  add_compile_definitions(${COMAND_SANITIZER_EIGEN_DEFINE})
+endif()
+
+# libFuzzer targets (tests/fuzz, `make fuzz`): every library is instrumented
+# for coverage and ASan+UBSan; only the fuzzer executables link libFuzzer's
+# main (-fsanitize=fuzzer, in tests/fuzz/CMakeLists.txt).
+option(COMAND_FUZZ "Build the libFuzzer targets (clang only)" OFF)
+if(COMAND_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "COMAND_FUZZ=ON needs clang (make fuzz uses clang++-14)")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined
+    -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=undefined)
+  add_compile_definitions(${COMAND_SANITIZER_EIGEN_DEFINE})
 endif()
 
 list(APPEND CMAKE_MODULE_PATH ${PROJECT_SOURCE_DIR}/cmake)

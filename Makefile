@@ -12,7 +12,7 @@ export CCACHE_DIR ?= $(HOME)/.cache/ccache
 
 SOURCES = $(shell git ls-files '*.cc' '*.h' 2>/dev/null)
 
-.PHONY: all build deps vectors run test bench format format-check tidy clean test-asan
+.PHONY: all build deps vectors run test bench format format-check tidy clean test-asan fuzz
 
 all: build
 
@@ -54,10 +54,31 @@ tidy:
 	  --checks='-*,bugprone-*,performance-*,-bugprone-easily-swappable-parameters,-bugprone-narrowing-conversions' \
 	  $(filter-out cmake/%,$(filter %.cc,$(SOURCES)))
 
+# ASan+UBSan (COMAND_SANITIZE): any report fails its test. The suppression
+# files name third-party libraries only (tests/asan/*.supp).
+SANITIZER_ENV = OMP_WAIT_POLICY=PASSIVE \
+  ASAN_OPTIONS=detect_leaks=1:strict_string_checks=1 \
+  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/asan/lsan.supp:print_suppressions=0 \
+  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1:suppressions=$(CURDIR)/tests/asan/ubsan.supp
+
+# Without libtorch the torch tests are not built (label torch); the pipeline
+# tests below run the torch plugin (libcomand_torch.so) without a torch label,
+# and the startup timing test cannot hold its 50 ms under ASan.
+ASAN_EXCLUDE = ^(Command\.TorchInfo|KillResume\.EveryKillPoint|Manifold\.|Clusters\.SmokeReport|SmokeGates\.|Startup\.)
+
 test-asan:
-	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCOMAND_SANITIZE=ON -DCOMAND_WITH_TORCH=OFF
+	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCOMAND_SANITIZE=ON -DCOMAND_WITH_TORCH=OFF -DCOMAND_BUILD_BENCH=OFF
 	cmake --build build-asan -j$(JOBS)
-	cd build-asan && ctest --output-on-failure -j$(JOBS) -LE torch
+	cd build-asan && $(SANITIZER_ENV) ctest --output-on-failure -j$(JOBS) -LE torch -E '$(ASAN_EXCLUDE)'
+
+# libFuzzer targets of tests/fuzz (clang-14, COMAND_FUZZ): FUZZ_SECONDS per
+# target; FUZZ_TARGETS="npy bvh" runs only those (scripts/fuzz.sh).
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS ?=
+fuzz:
+	cmake -S . -B build-fuzz -DCMAKE_C_COMPILER=clang-14 -DCMAKE_CXX_COMPILER=clang++-14 -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCOMAND_FUZZ=ON -DCOMAND_WITH_TORCH=OFF -DCOMAND_BUILD_BENCH=OFF
+	cmake --build build-fuzz -j$(JOBS) --target comand_fuzzers
+	FUZZ_SECONDS=$(FUZZ_SECONDS) bash scripts/fuzz.sh build-fuzz $(FUZZ_TARGETS)
 
 clean:
-	rm -rf $(BUILD) build-asan build-tidy
+	rm -rf $(BUILD) build-asan build-fuzz build-tidy

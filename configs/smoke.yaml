@@ -63,6 +63,8 @@ evaluator:                # tiny (models.md §7 "smoke"), trained (evaluation.md
 evaluate:                 # Table 3 protocol (evaluation.md §5, small data §11.2)
   replications: 20
   crops_per_item: 8       # 16 test clips x 8 crops: N = 128, pool 12
+  classifier_steps: 300   # multi-action scoring's GRU (evaluate/multiaction.json)
+  classifier_hidden: 64
 
 report:
   gates: configs/gates/smoke.yaml   # make test fails when a metric regresses

@@ -13,6 +13,7 @@ comand_add_library(NAME comand_eval
     fid.cc
     legacy_random.cc
     metrics.cc
+    multiaction.cc
     protocol.cc
   PUBLIC_DEPS
     comand_core

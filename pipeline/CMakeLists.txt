@@ -2,6 +2,7 @@
 # the on-demand torch loader and the subcommands; main.cc -> `comand`.
 comand_add_library(NAME comand_pipeline
   SRCS
+    memory_estimate.cc
     registry.cc
     runner.cc
     torch_loader.cc

@@ -148,8 +148,10 @@ Registry DefaultRegistry() {
                           o.weights.empty(),
                           c);
   }));
-  e.push_back(
-      Built("evaluate", {"ingest", "ik", "evaluator"}, [](const Config& c) {
+  e.push_back(Built(
+      "evaluate",
+      {"ingest", "windows", "latents", "clusters", "l2m", "ik", "evaluator"},
+      [](const Config& c) {
         return MakeTorchStage(
             "evaluate",
             evaluate::ReadEvaluateOptions(c.Section("evaluate")).ToJson(),

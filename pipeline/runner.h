@@ -11,7 +11,16 @@
 // A stage's content hash (what its users record in "inputs") is the SHA-256
 // of its outputs map, so a stage rerun with identical outputs leaves its
 // users up to date.
+//
+// Resources: the runner resets the process's peak RSS when a stage starts
+// and records the stage's peak as `peak_rss_mb` in its timing.json (and in
+// its end log line). With the top-level `memory_limit_mb` set, a stage whose
+// estimated memory (pipeline/memory_estimate.h) plus the resident memory
+// exceeds the limit is refused before its folder is created, and a stage
+// whose peak RSS exceeded it fails without being marked complete. No
+// RLIMIT_AS is set: libtorch and OpenMP reserve large virtual ranges.
 
+#include <cstdint>
 #include <filesystem>
 #include <string>
 #include <vector>
@@ -58,6 +67,18 @@ class Runner {
                     const Stage& stage,
                     const std::vector<StageStatus>& upstream) const;
   void RunStage(const StageEntry& entry, Stage* stage);
+  // The context of a stage (its folder is not created here).
+  RunContext Context(const StageEntry& entry) const;
+  // The stage's memory estimate in bytes (Stage::EstimateMemoryBytes, else
+  // EstimateTorchStageBytes; 0: unknown). With `memory_limit_mb` set, throws
+  // InputError naming the stage, the estimate, the RSS already resident and
+  // the limit when estimate + resident exceed the limit.
+  int64_t CheckMemoryEstimate(const StageEntry& entry,
+                              const Stage& stage,
+                              const RunContext& ctx) const;
+  // With `memory_limit_mb` set: throws InputError when the stage's peak RSS
+  // exceeded it (the stage is then left incomplete).
+  void CheckPeakRss(const std::string& name, int64_t peak_bytes) const;
 
   const Registry& registry_;
   const Config& config_;

@@ -63,6 +63,14 @@ class Stage {
   virtual std::string CodeVersion() const = 0;
   // Whether the stage keeps training checkpoints (RunContext::checkpoints).
   virtual bool UsesCheckpoints() const { return false; }
+  // Resident memory (bytes) the stage needs at its peak, estimated from its
+  // inputs in `context` before it runs (formulas in
+  // pipeline/memory_estimate.h); 0: unknown. The runner refuses to start a
+  // stage whose estimate exceeds the config's `memory_limit_mb`.
+  virtual int64_t EstimateMemoryBytes(const RunContext& context) const {
+    (void)context;
+    return 0;
+  }
   // Runs the stage. May throw InputError; never exits.
   virtual StageReport Run(const RunContext& context) = 0;
 };

@@ -20,6 +20,7 @@ comand_add_library(NAME comand_stages
     pae/pae_options.cc
     report/gates.cc
     report/report_stage.cc
+    report/multiaction_table.cc
     report/table3.cc
     windows/windows.cc
     windows/windows_stage.cc

@@ -12,7 +12,7 @@ target_include_directories(comand_testing_data PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(comand_testing_data PUBLIC comand_synth comand_motion)
 
 # Each module's tests live in their own folder with their own CMakeLists.
-foreach(module core motion mocap text pipeline stages synth clusters tsne ik eval torch eval_torch matching)
+foreach(module core motion mocap text pipeline stages synth clusters tsne ik eval torch eval_torch matching fuzz)
   # The libtorch tests exist only when the torch stages are built.
   if(module MATCHES "torch$" AND NOT TARGET comand_torch)
     continue()

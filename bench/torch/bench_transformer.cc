@@ -24,7 +24,9 @@
 #include <glog/logging.h>
 #include <torch/optim/adamw.h>
 
+#include "pipeline/core/eigen_types.h"
 #include "pipeline/core/error.h"
+#include "pipeline/core/motion/recover.h"
 #include "stages/torch/l2m_model.h"
 #include "stages/torch/t2l_model.h"
 #include "stages/torch/torch_runtime.h"
@@ -206,6 +208,46 @@ std::string Measurement(const Case& c) {
   return text;
 }
 
+// Generation of one motion as `comand generate` does it, in eval mode
+// without gradients: T2L predicts J latents from the caption's word
+// vectors, L2M decodes N frames, the 67-d rows are recovered to joints.
+// Random weights at the case's sizes (the time does not depend on them).
+double GenerateRun(const Case& c, const Args& args) {
+  ts::SetTorchThreads(c.threads);
+  torch::manual_seed(0);
+  ts::T2lOptions to;
+  to.model_dim = c.d;
+  to.ff_dim = c.ff;
+  to.num_layers = c.layers;
+  ts::T2lModel t2l(to, c.latent_dim);
+  t2l->eval();
+  ts::L2mOptions lo;
+  lo.model_dim = c.d;
+  lo.ff_dim = c.ff;
+  lo.num_layers = c.layers;
+  ts::L2mModel l2m(lo, c.latent_dim);
+  ts::T2lText text;
+  text.features = torch::randn({1, c.tokens, 100});
+  text.valid = torch::ones({1, c.tokens}, torch::kBool);
+  const torch::Tensor valid = torch::ones({1, c.latents}, torch::kBool);
+  return TimeSteps(args, [&] {
+    torch::Tensor latents;
+    {
+      torch::NoGradGuard no_grad;
+      latents = t2l->Predict(text, valid)[0];
+    }
+    const torch::Tensor x =
+        ts::DecodeLatents(l2m, latents, c.frames).contiguous();
+    comand::RowMatrixXf features = comand::RowMatrixXf::Zero(c.frames, 263);
+    for (int64_t t = 0; t < c.frames; ++t)
+      for (int64_t d = 0; d < 67; ++d)
+        features(t, d) = x[t][d].item<float>() * 0.1f;
+    const comand::RowMatrixXf joints =
+        comand::motion::RecoverFromRic(features, "bench");
+    CHECK_EQ(joints.cols(), 66);
+  });
+}
+
 int Run(int argc, char** argv) {
   const Args args = ParseArgs(argc, argv);
   // variant, size, B, J, N, tokens, 3C, d, ff, layers, threads
@@ -219,6 +261,41 @@ int Run(int argc, char** argv) {
       {"t2l", "small", 32, 10, 60, 16, 24, 128, 256, 3, 1},
       {"t2l", "small", 32, 10, 60, 16, 24, 128, 256, 3, 2},
   };
+  // Generation per motion: J latents, N = 20·J frames.
+  const std::vector<Case> generation = {
+      {"generate", "smoke", 1, 4, 80, 12, 12, 64, 128, 2, 1},
+      {"generate", "small", 1, 10, 200, 12, 24, 128, 256, 3, 1},
+      {"generate", "small", 1, 10, 200, 12, 24, 128, 256, 3, 2},
+      {"generate", "paper", 1, 10, 200, 12, 24, 256, 1024, 6, 2},
+  };
+  for (const Case& c : generation) {
+    char what[256];
+    std::snprintf(what,
+                  sizeof(what),
+                  "text -> joints of one %.0f s motion (T2L + L2M decode + "
+                  "recover), %s size (d%lld L%lld), %d thread%s",
+                  c.frames / 20.0,
+                  c.size,
+                  static_cast<long long>(c.d),
+                  static_cast<long long>(c.layers),
+                  c.threads,
+                  c.threads == 1 ? "" : "s");
+    if (std::string(what).find(args.filter) == std::string::npos) continue;
+    std::vector<double> ours;
+    for (int r = 0; r < args.runs; ++r) ours.push_back(GenerateRun(c, args));
+    const double ms = Median(ours);
+    char row[512];
+    std::snprintf(row,
+                  sizeof(row),
+                  "| generate | %s | %.1f ms/motion | %.0f ms (real time) | "
+                  "%.0fx faster than real time |",
+                  what,
+                  ms,
+                  c.frames * 50.0,
+                  c.frames * 50.0 / ms);
+    std::puts(row);
+    std::fflush(stdout);
+  }
   for (const Case& c : cases) {
     const std::string what = Measurement(c);
     if (what.find(args.filter) == std::string::npos) continue;

@@ -30,3 +30,18 @@
 - name: comand_matched_fid
   metric: evaluate/comand_matched/fid
   max: 40.0
+# Multi-action scoring (evaluate/multiaction.json): the classifier must read
+# real motion, and composed 2-action sequences must stay well above chance
+# (1/12 labels); the cross-fade baseline of real clips is near 1.
+- name: action_classifier_heldout_accuracy
+  metric: evaluate/classifier/heldout_accuracy
+  file: multiaction.json
+  min: 0.8
+- name: multiaction_2_comand_segment_accuracy
+  metric: evaluate/settings/0/comand/segment_accuracy
+  file: multiaction.json
+  min: 0.2
+- name: multiaction_2_crossfade_segment_accuracy
+  metric: evaluate/settings/0/crossfade/segment_accuracy
+  file: multiaction.json
+  min: 0.8

@@ -12,6 +12,7 @@
 #include "eval/torch/evaluator_model.h"
 #include "eval/torch/evaluator_options.h"
 #include "eval/torch/evaluator_train.h"
+#include "eval/torch/multiaction_eval.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/file_util.h"
 #include "pipeline/core/logging.h"
@@ -340,7 +341,7 @@ StageReport RunEvaluateStage(const RunContext& ctx) {
       multimodality.push_back(eval::MultiModality<float>(
           mm_embeddings,
           mm_repeats,
-          std::min<int64_t>(protocol.mm_num_times, mm_repeats),
+          std::min<int64_t>(protocol.mm_num_times, mm_repeats - 1),
           &mm_rng));
     }
     progress.Advance(1);
@@ -380,10 +381,14 @@ StageReport RunEvaluateStage(const RunContext& ctx) {
   WriteFileAtomic((ctx.stage_dir / "table3.md").string(),
                   report::FormatTable3(metrics, "evaluate/metrics.json"));
 
+  const Json multiaction =
+      RunMultiAction(ctx, options.multiaction, *data.store);
+
   StageReport report;
   report.num_items = static_cast<int64_t>(data.items.size());
   report.num_skipped = dropped;
-  report.outputs = {"metrics.json", "table3.md"};
+  report.outputs = {
+      "metrics.json", "table3.md", "multiaction.json", "multiaction.md"};
   const Json& rp = metrics["real"]["r_precision"];
   report.summary = {{"test_items", data.items.size()},
                     {"pool", protocol.pool},
@@ -391,6 +396,14 @@ StageReport RunEvaluateStage(const RunContext& ctx) {
                     {"real_fid", metrics["real"]["fid"]},
                     {"real_diversity", metrics["real"]["diversity"]},
                     {"real_matching_score", metrics["real"]["matching_score"]}};
+  for (const Json& row : multiaction["settings"]) {
+    const std::string n =
+        std::to_string(row["actions_per_sequence"].get<int>());
+    report.summary["multiaction_" + n + "_comand_segment_accuracy"] =
+        row["comand"]["segment_accuracy"];
+    report.summary["multiaction_" + n + "_crossfade_segment_accuracy"] =
+        row["crossfade"]["segment_accuracy"];
+  }
   return report;
 }
 

@@ -1,16 +1,56 @@
 // `comand embed` (architecture.md §2): evaluator embeddings from given .npy
 // inputs. The evaluator runs in the libtorch plugin (pipeline/torch_loader.h),
-// eval/torch/evaluator_model.h RunEmbed.
+// eval/torch/evaluator_model.h RunEmbed. The plugin writes the motion
+// embeddings before it reads the text inputs, so it writes both outputs to
+// temporary names that are renamed into place only when both succeeded: an
+// error writes nothing.
 
+#include <cstdio>
 #include <memory>
 
 #include <CLI/CLI.hpp>
 
 #include "pipeline/commands/commands.h"
 #include "pipeline/core/error.h"
+#include "pipeline/core/file_util.h"
 #include "pipeline/torch_loader.h"
 
 namespace comand {
+namespace {
+
+// Runs `api.embed` on `r` with its outputs staged under temporary names.
+void EmbedAtomically(const TorchPluginApi& api, const EmbedRequest& r) {
+  EmbedRequest staged = r;
+  staged.motion_out = TempPathFor(r.motion_out);
+  if (!r.text_out.empty()) staged.text_out = TempPathFor(r.text_out);
+  const auto discard = [&staged] {
+    std::remove(staged.motion_out.c_str());
+    if (!staged.text_out.empty()) std::remove(staged.text_out.c_str());
+  };
+  try {
+    api.embed(staged);
+  } catch (const InputError& e) {
+    discard();
+    // Errors about an output name the path the user gave.
+    if (e.source() == staged.motion_out)
+      throw InputError(r.motion_out, e.field(), e.problem());
+    if (!r.text_out.empty() && e.source() == staged.text_out)
+      throw InputError(r.text_out, e.field(), e.problem());
+    throw;
+  } catch (...) {
+    discard();
+    throw;
+  }
+  try {
+    CommitFile(staged.motion_out, r.motion_out);
+    if (!r.text_out.empty()) CommitFile(staged.text_out, r.text_out);
+  } catch (...) {
+    discard();
+    throw;
+  }
+}
+
+}  // namespace
 
 void AddEmbedCommand(CLI::App* app) {
   auto r = std::make_shared<EmbedRequest>();
@@ -48,7 +88,7 @@ void AddEmbedCommand(CLI::App* app) {
     const TorchPluginApi& api = LoadTorchPlugin();
     const std::string problem = api.configure(r->threads, r->device);
     if (!problem.empty()) throw InputError("--device", "", problem);
-    api.embed(*r);
+    EmbedAtomically(api, *r);
   });
 }
 

@@ -2,6 +2,7 @@
 // target-skeleton motion → its 263-d features (T − 1, 263) f32, or the
 // fitted motion as BVH when --out ends in .bvh.
 
+#include <cmath>
 #include <memory>
 #include <string>
 #include <vector>
@@ -27,6 +28,22 @@ struct IkArgs {
 bool EndsWith(const std::string& s, const std::string& suffix) {
   return s.size() >= suffix.size() &&
          s.compare(s.size() - suffix.size(), suffix.size(), suffix) == 0;
+}
+
+// Huge (finite) coordinates overflow in the fit: the command fails, naming
+// its input, instead of writing non-finite features.
+void CheckFiniteFeatures(const std::string& source, const RowMatrixXf& f) {
+  for (Eigen::Index r = 0; r < f.rows(); ++r) {
+    for (Eigen::Index c = 0; c < f.cols(); ++c) {
+      if (std::isfinite(f(r, c))) continue;
+      throw InputError(source,
+                       "",
+                       "degenerate input (values too large): the fitted "
+                       "features would not be finite (row " +
+                           std::to_string(r) + ", column " + std::to_string(c) +
+                           "); nothing written");
+    }
+  }
 }
 
 // (T, 22, 3) or (T, 66), float32 or float64, finite, T ≥ 2.
@@ -59,6 +76,7 @@ void DoIk(const IkArgs& a) {
   options.method = a.method;
   const RowMatrixXd joints = ReadIkJoints(a.in);
   const ik::IkFit fit = ik::FitMotion(joints, options, a.in);
+  CheckFiniteFeatures(a.in, fit.features);
   if (bvh) {
     ik::WriteFitBvh(a.out, fit.motion);
   } else {

@@ -1,6 +1,9 @@
 // `comand features`, `comand recover` and `comand bvh`: the HumanML3D
 // representation and BVH import on single files (architecture.md §2).
 
+#include <cmath>
+#include <string>
+
 #include <CLI/CLI.hpp>
 #include <glog/logging.h>
 
@@ -21,6 +24,26 @@ struct MotionArgs {
   std::string mapping = "auto";
   double scale = 0.01;
 };
+
+// The HumanML3D math has no guard against degenerate geometry (features.h,
+// quirk Q6): coincident joints or huge coordinates give NaN or inf. A
+// command fails then, naming its input, instead of writing such an array.
+void CheckFiniteOutput(const std::string& source,
+                       const RowMatrixXf& m,
+                       const std::string& what) {
+  for (Eigen::Index r = 0; r < m.rows(); ++r) {
+    for (Eigen::Index c = 0; c < m.cols(); ++c) {
+      if (std::isfinite(m(r, c))) continue;
+      throw InputError(source,
+                       "",
+                       "degenerate input (coincident joints or values too "
+                       "large): the " +
+                           what + " would not be finite (row " +
+                           std::to_string(r) + ", column " + std::to_string(c) +
+                           "); nothing written");
+    }
+  }
+}
 
 // Reads (T, 22, 3) or (T, 66) positions; float32 or float64; finite; T >= 2.
 RowMatrixXd ReadJoints(const std::string& path) {
@@ -50,6 +73,7 @@ void DoFeatures(const MotionArgs& a) {
   options.source = a.in;
   options.Check();
   const RowMatrixXf f = motion::ExtractFeatures(joints, options);
+  CheckFiniteOutput(a.in, f, "features");
   WriteNpyF32(a.out, {f.rows(), f.cols()}, f.data());
   LOG(INFO) << "features: " << joints.rows() << " frames -> " << f.rows()
             << " x 263 in " << a.out;
@@ -60,6 +84,7 @@ void DoRecover(const MotionArgs& a) {
   std::vector<float> v = ReadNpyAsFloat(a.in, {-1, 263}, true, &shape);
   const Eigen::Map<RowMatrixXf> f(v.data(), shape[0], 263);
   const RowMatrixXf joints = motion::RecoverFromRic(f, a.in);
+  CheckFiniteOutput(a.in, joints, "joint positions");
   WriteNpyF32(a.out, {joints.rows(), 22, 3}, joints.data());
   LOG(INFO) << "recover: " << f.rows() << " rows -> " << joints.rows()
             << " x 22 x 3 in " << a.out;

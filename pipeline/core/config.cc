@@ -317,7 +317,9 @@ void Config::ReadGlobals() {
   root.Read("device", &global_.device);
   root.Read("threads", &global_.threads);
   root.Read("seed", &global_.seed);
+  root.Read("memory_limit_mb", &global_.memory_limit_mb);
   CheckGe(root, "threads", global_.threads, 0);
+  CheckGe(root, "memory_limit_mb", global_.memory_limit_mb, 0);
   if (global_.device != "cpu" && global_.device.rfind("cuda", 0) != 0) {
     throw InputError(
         root.SourceOf("device"),
@@ -340,7 +342,8 @@ ConfigNode Config::Section(const std::string& name) const {
 
 void Config::RejectUnknownSections(
     const std::vector<std::string>& sections) const {
-  std::vector<std::string> allowed = {"device", "threads", "seed"};
+  std::vector<std::string> allowed = {
+      "device", "threads", "seed", "memory_limit_mb"};
   allowed.insert(allowed.end(), sections.begin(), sections.end());
   Root().RejectUnknownKeys(allowed);
 }
@@ -349,6 +352,7 @@ std::string Config::Dump() const {
   YAML::Node copy = YAML::Clone(root_);
   copy.remove("threads");
   copy.remove("device");
+  copy.remove("memory_limit_mb");
   YAML::Emitter e;
   e << copy;
   return std::string(e.c_str()) + "\n";

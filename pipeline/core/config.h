@@ -1,8 +1,9 @@
 #pragma once
 // YAML configs with strict validation (style.md §4, architecture.md §3).
 //
-// A config has top-level `device`, `threads` and `seed` and one section per
-// stage. Every error names the file, the line and the dotted key:
+// A config has top-level `device`, `threads`, `seed` and `memory_limit_mb`
+// and one section per stage. Every error names the file, the line and the
+// dotted key:
 //   configs/smoke.yaml:3: clusters.k: cannot parse 'ten' as an integer
 // Values given with `--set key=value` go through the same parsing and checks;
 // their errors name the flag instead of a line:
@@ -72,6 +73,10 @@ struct GlobalOptions {
   std::string device = "cpu";  // cpu | cuda | cuda:N
   int threads = 0;             // 0: all cores (libtorch, OpenMP and BLAS)
   uint64_t seed = 0;           // base of every seed in the run
+  // Resident memory the run may use, in MiB (2^20 bytes); 0: no limit. The
+  // runner refuses a stage whose estimate exceeds it and fails one whose
+  // peak RSS did (pipeline/memory_estimate.h).
+  int64_t memory_limit_mb = 0;
 };
 
 // A loaded config file with --set overrides applied.
@@ -99,8 +104,9 @@ class Config {
   // one of `sections`.
   void RejectUnknownSections(const std::vector<std::string>& sections) const;
   // The merged config as YAML text (written into run outputs), without the
-  // top-level `threads` and `device`: they do not change what the stages
-  // without libtorch compute, whose outputs must not depend on them.
+  // top-level `threads`, `device` and `memory_limit_mb`: they do not change
+  // what the stages without libtorch compute, whose outputs must not depend
+  // on them.
   std::string Dump() const;
 
  private:

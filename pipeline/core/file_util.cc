@@ -104,16 +104,28 @@ void WriteFileAtomic(const std::string& path, const std::string& bytes) {
   CommitFile(tmp, path);
 }
 
-int RemoveTempFiles(const std::string& dir) {
+int RemoveTempFiles(const std::string& dir, bool recursive) {
   static const std::regex kTemp(R"(.*\.tmp[0-9]+$)");
-  int removed = 0;
   std::error_code ec;
   if (!fs::is_directory(dir, ec)) return 0;
-  for (const auto& entry : fs::directory_iterator(dir, ec)) {
-    if (std::regex_match(entry.path().filename().string(), kTemp)) {
-      fs::remove_all(entry.path(), ec);
-      ++removed;
+  // Collect first: removing entries while iterating invalidates the
+  // iterator.
+  std::vector<fs::path> found;
+  auto visit = [&](const fs::directory_entry& entry) {
+    if (std::regex_match(entry.path().filename().string(), kTemp))
+      found.push_back(entry.path());
+  };
+  if (recursive) {
+    for (fs::recursive_directory_iterator it(dir, ec), end; !ec && it != end;
+         it.increment(ec)) {
+      visit(*it);
     }
+  } else {
+    for (const auto& entry : fs::directory_iterator(dir, ec)) visit(entry);
+  }
+  int removed = 0;
+  for (const fs::path& path : found) {
+    if (fs::remove_all(path, ec) > 0) ++removed;
   }
   return removed;
 }

@@ -26,8 +26,9 @@ void WriteFileAtomic(const std::string& path, const std::string& bytes);
 void CommitFile(const std::string& from, const std::string& to);
 
 // Removes leftovers "<anything>.tmp<digits>" directly inside `dir` (from a
-// killed run). Returns how many were removed.
-int RemoveTempFiles(const std::string& dir);
+// killed run), and with `recursive` also inside its subfolders (a stage's
+// samples/, checkpoints/). Returns how many were removed.
+int RemoveTempFiles(const std::string& dir, bool recursive = false);
 
 // Hex SHA-256 of a file's bytes / of a string.
 std::string Sha256File(const std::string& path);

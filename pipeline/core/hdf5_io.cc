@@ -1,7 +1,10 @@
 #include "pipeline/core/hdf5_io.h"
 
+#include <algorithm>
+#include <cerrno>
 #include <cstdio>
 #include <cstring>
+#include <limits>
 #include <numeric>
 
 #include <glog/logging.h>
@@ -15,9 +18,16 @@ namespace comand {
 namespace {
 
 // Silences HDF5's own error stack printing once per process: our messages
-// name the file and dataset instead (style.md §10).
+// name the file and dataset instead (style.md §10). Also keeps HDF5 from
+// closing its files at exit: after a failed write (full disk, file size
+// limit) H5Fclose fails and leaves a half-closed file behind, on which
+// HDF5's atexit clean-up (H5_term_library) segfaults, turning a clean error
+// exit into a SIGSEGV. Every writer and reader closes its file itself, so
+// nothing is left to flush at exit. This runs before any other HDF5 call:
+// H5dont_atexit() only works before the library initialises.
 void SilenceHdf5() {
   static const bool done = [] {
+    H5dont_atexit();
     H5Eset_auto2(H5E_DEFAULT, nullptr, nullptr);
     return true;
   }();
@@ -41,6 +51,12 @@ class Handle {
   herr_t (*close_)(hid_t);
 };
 
+// The system's reason for the last failed HDF5 file operation (its sec2
+// driver leaves the errno of the failed open/write/close), or `fallback`.
+std::string SystemReason(const char* fallback) {
+  return errno != 0 ? std::strerror(errno) : fallback;
+}
+
 int64_t Product(const std::vector<int64_t>& shape) {
   return std::accumulate(
       shape.begin(), shape.end(), int64_t{1}, std::multiplies<int64_t>());
@@ -61,11 +77,14 @@ Hdf5Writer::Hdf5Writer(const std::string& path) : impl_(new Impl), path_(path) {
   impl_->tmp = TempPathFor(path);
   Handle fcpl(H5Pcreate(H5P_FILE_CREATE), H5Pclose);
   H5Pset_obj_track_times(fcpl.get(), false);
+  errno = 0;
   impl_->file =
       H5Fcreate(impl_->tmp.c_str(), H5F_ACC_TRUNC, fcpl.get(), H5P_DEFAULT);
-  if (impl_->file < 0)
-    throw InputError(
-        path, "", "cannot create HDF5 file (unwritable folder or full disk?)");
+  if (impl_->file < 0) {
+    const std::string reason = SystemReason("unwritable folder or full disk?");
+    std::remove(impl_->tmp.c_str());
+    throw InputError(path, "", "cannot create HDF5 file: " + reason);
+  }
 }
 
 Hdf5Writer::~Hdf5Writer() {
@@ -107,6 +126,7 @@ void WriteRaw(hid_t file,
                H5Sclose);
   Handle dcpl(H5Pcreate(H5P_DATASET_CREATE), H5Pclose);
   H5Pset_obj_track_times(dcpl.get(), false);
+  errno = 0;
   Handle dset(H5Dcreate2(file,
                          name.c_str(),
                          file_type,
@@ -116,11 +136,13 @@ void WriteRaw(hid_t file,
                          H5P_DEFAULT),
               H5Dclose);
   if (!dset.ok())
-    throw InputError(
-        path, name, "cannot create dataset (exists already, or disk full?)");
+    throw InputError(path,
+                     name,
+                     "cannot create dataset: " +
+                         SystemReason("exists already, or disk full?"));
   if (Product(shape) > 0 &&
       H5Dwrite(dset.get(), mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, data) < 0) {
-    throw InputError(path, name, "write failed (disk full?)");
+    throw InputError(path, name, "write failed: " + SystemReason("disk full?"));
   }
 }
 
@@ -215,13 +237,17 @@ void Hdf5Writer::SetAttribute(const std::string& object,
 
 void Hdf5Writer::Commit() {
   CHECK(!impl_->committed);
+  errno = 0;
   const herr_t flushed = H5Fflush(impl_->file, H5F_SCOPE_GLOBAL);
+  const int flush_errno = errno;
   const herr_t closed = H5Fclose(impl_->file);
   impl_->file = -1;
   if (flushed < 0 || closed < 0) {
+    if (flush_errno != 0) errno = flush_errno;
+    const std::string reason = SystemReason("disk full?");
     std::remove(impl_->tmp.c_str());
     impl_->committed = true;
-    throw InputError(path_, "", "cannot finish HDF5 file (disk full?)");
+    throw InputError(path_, "", "cannot finish HDF5 file: " + reason);
   }
   impl_->committed = true;
   CommitFile(impl_->tmp, path_);
@@ -285,6 +311,38 @@ void Open(const Hdf5Reader& r,
   d->shape.assign(dims.begin(), dims.end());
 }
 
+// Reading allocates the whole extent, but a chunked dataset may declare any
+// extent (exabytes) while the file stores only the chunks written, the rest
+// being fill value. So the bytes read must be backed by stored bytes:
+// at most deflate's maximum expansion (1032:1) of them, or kMaxFillBytes for
+// a dataset that was never written. Returns the number of elements.
+constexpr int64_t kMaxFillBytes = int64_t{64} << 20;
+constexpr int64_t kMaxExpansion = 1032;
+
+int64_t CheckBacked(const Hdf5Reader& r,
+                    const std::string& name,
+                    const OpenDataset& d,
+                    int64_t element_bytes) {
+  const int64_t kMax = std::numeric_limits<int64_t>::max();
+  const int64_t stored = static_cast<int64_t>(H5Dget_storage_size(d.dset));
+  const int64_t limit = std::max(
+      kMaxFillBytes, std::min(stored, kMax / kMaxExpansion) * kMaxExpansion);
+  int64_t count = 1;
+  bool too_large = false;
+  for (const int64_t dim : d.shape) {
+    too_large = too_large || dim < 0 || (dim > 0 && count > kMax / dim);
+    if (!too_large) count *= dim;
+  }
+  if (too_large || count > limit / element_bytes) {
+    throw InputError(r.path(),
+                     name,
+                     "shape " + ShapeString(d.shape) +
+                         " is larger than the data the file stores (" +
+                         std::to_string(stored) + " bytes): corrupt file?");
+  }
+  return count;
+}
+
 template <typename T>
 std::vector<T> ReadTyped(const Hdf5Reader& r,
                          hid_t file,
@@ -307,7 +365,7 @@ std::vector<T> ReadTyped(const Hdf5Reader& r,
   }
   CheckShape(r.path(), name, d.shape, expected);
   if (shape) *shape = d.shape;
-  std::vector<T> out(Product(d.shape));
+  std::vector<T> out(CheckBacked(r, name, d, sizeof(T)));
   if (!out.empty() &&
       H5Dread(d.dset, mem_type, H5S_ALL, H5S_ALL, H5P_DEFAULT, out.data()) <
           0) {
@@ -392,7 +450,7 @@ std::vector<std::string> Hdf5Reader::ReadStrings(
     throw InputError(path_, name, "expected variable-length strings");
   }
   CheckShape(path_, name, d.shape, {-1});
-  std::vector<char*> ptrs(d.shape[0], nullptr);
+  std::vector<char*> ptrs(CheckBacked(*this, name, d, sizeof(char*)), nullptr);
   Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);
   H5Tset_size(mem.get(), H5T_VARIABLE);
   H5Tset_cset(mem.get(), H5Tget_cset(d.type));
@@ -427,6 +485,15 @@ std::string Hdf5Reader::ReadAttribute(const std::string& object,
   Handle type(H5Aget_type(attr.get()), H5Tclose);
   if (H5Tget_class(type.get()) != H5T_STRING)
     throw InputError(path_, object, "attribute '" + key + "' is not a string");
+  // The reads below fill one string: an array attribute would overrun it.
+  Handle space(H5Aget_space(attr.get()), H5Sclose);
+  const hssize_t count = H5Sget_simple_extent_npoints(space.get());
+  if (count != 1) {
+    throw InputError(path_,
+                     object,
+                     "attribute '" + key + "': expected one string, got " +
+                         std::to_string(count));
+  }
   if (H5Tis_variable_str(type.get())) {
     char* p = nullptr;
     Handle mem(H5Tcopy(H5T_C_S1), H5Tclose);

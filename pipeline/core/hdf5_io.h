@@ -86,7 +86,9 @@ class Hdf5Reader {
 
   // Typed reads. The stored type class must match (float vs integer),
   // otherwise InputError "<file>: <dataset>: expected float data, got integer".
-  // `expected_shape` uses -1 for any size; empty = any shape.
+  // `expected_shape` uses -1 for any size; empty = any shape. A shape larger
+  // than the file can hold (over 1032 times the bytes it stores for the
+  // dataset, and over 64 MiB) is rejected before anything is allocated.
   std::vector<float> ReadF32(const std::string& name,
                              const std::vector<int64_t>& expected_shape = {},
                              std::vector<int64_t>* shape = nullptr) const;

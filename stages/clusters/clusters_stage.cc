@@ -16,6 +16,7 @@
 #include "pipeline/core/hdf5_io.h"
 #include "pipeline/core/json_io.h"
 #include "pipeline/core/npy_io.h"
+#include "pipeline/memory_estimate.h"
 #include "stages/clusters/cluster_naming.h"
 #include "stages/clusters/kmeans.h"
 #include "stages/clusters/label_metrics.h"
@@ -235,6 +236,25 @@ class ClustersStage : public Stage {
             {"tsne_iterations", options_.tsne_iterations}};
   }
   StageReport Run(const RunContext& ctx) override;
+  // k-means, the ablation's raw windows and t-SNE over every latent window
+  // (memory::ClustersBytes + memory::TsneBytes; the subset only shrinks it).
+  int64_t EstimateMemoryBytes(const RunContext& ctx) const override {
+    const std::string latents =
+        (ctx.InputDir("latents") / "latents.h5").string();
+    const std::vector<int64_t> shape = memory::DatasetShape(latents, "/afb");
+    if (shape.size() != 2) return 0;  // unreadable: the stage reports it
+    const int64_t n = shape[0], afb_cols = shape[1];
+    const int64_t d =
+        options_.features == "afb_phase" ? afb_cols / 3 * 5 : afb_cols;
+    const bool raw = options_.ablation || options_.features == "mean_std" ||
+                     options_.features == "pca_raw";
+    const int64_t frames =
+        memory::StoreFrames((ctx.InputDir("ingest") / "motions.h5").string());
+    return memory::ClustersBytes(
+               frames, n, d, options_.kmeans.k, window_length_, raw) +
+           memory::TsneBytes(
+               n, options_.perplexity, tsne::TsneOptions().exact_below);
+  }
 
  private:
   KMeansResult Cluster(const RowMatrixXf& x) const {

@@ -10,13 +10,42 @@
 
 namespace comand::evaluate {
 
+// Multi-action scoring (evaluate/multiaction.json, eval/multiaction.h):
+// composed 2- and 3-action sequences of kSegmentSeconds per action scored
+// by an action classifier, against a cross-fade baseline of real clips.
+struct MultiActionOptions {
+  bool enabled = true;             // evaluate.multiaction
+  int64_t sequences = 100;         // evaluate.multiaction_sequences per setting
+  double min_share = 0.5;          // evaluate.multiaction_min_share: a
+                                   // cluster is an action when this share of
+                                   // its windows carries one label
+  int64_t classifier_steps = 600;  // evaluate.classifier_steps
+  int64_t classifier_hidden = 128;  // evaluate.classifier_hidden (GRU width)
+
+  static constexpr double kSegmentSeconds = 3.0;    // per action
+  static constexpr double kFadeSeconds = 0.5;       // baseline cross-fade
+  static constexpr double kBoundarySeconds = 0.25;  // transition jerk ±
+  static constexpr double kFootHeight = 0.05;       // m, foot contact
+
+  Json ToJson() const {
+    return {{"enabled", enabled},
+            {"sequences", sequences},
+            {"min_share", min_share},
+            {"classifier_steps", classifier_steps},
+            {"classifier_hidden", classifier_hidden}};
+  }
+};
+
 struct EvaluateOptions {
   int64_t replications = 20;   // whole procedure repeated (§5.8)
   int64_t crops_per_item = 1;  // visits of each test item per pass (§11.2)
   int64_t batch_size = 128;    // evaluator batch (does not change numbers)
+  MultiActionOptions multiaction;
 
   Json ToJson() const {
-    return {{"replications", replications}, {"crops_per_item", crops_per_item}};
+    return {{"replications", replications},
+            {"crops_per_item", crops_per_item},
+            {"multiaction", multiaction.ToJson()}};
   }
 };
 
@@ -24,6 +53,6 @@ struct EvaluateOptions {
 EvaluateOptions ReadEvaluateOptions(const ConfigNode& node);
 
 // Bump when the evaluate stage's numbers change for the same inputs.
-constexpr const char* kEvaluateCodeVersion = "1";
+constexpr const char* kEvaluateCodeVersion = "2";
 
 }  // namespace comand::evaluate

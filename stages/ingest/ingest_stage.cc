@@ -11,6 +11,7 @@
 #include "pipeline/core/logging.h"
 #include "pipeline/core/motion/stats.h"
 #include "pipeline/core/parallel.h"
+#include "pipeline/memory_estimate.h"
 #include "stages/ingest/ingest_source.h"
 #include "stages/ingest/splits.h"
 
@@ -67,6 +68,36 @@ class IngestStage : public Stage {
   const char* Name() const override { return "ingest"; }
   std::string CodeVersion() const override { return "1"; }
   Json Params() const override { return OptionsJson(options_); }
+
+  // From the input files' total size (memory::IngestFileBytes), or from the
+  // longest clips the generator can make (memory::IngestSyntheticBytes).
+  int64_t EstimateMemoryBytes(const RunContext&) const override {
+    if (options_.source == "synthetic") {
+      const int64_t frames_per_clip = static_cast<int64_t>(
+          options_.synthetic.max_seconds * memory::kFramesPerSecond + 1);
+      return memory::IngestSyntheticBytes(options_.synthetic.num_motions *
+                                          (options_.mirror ? 2 : 1) *
+                                          frames_per_clip);
+    }
+    int64_t plain = 0, gzip = 0, files = 0;
+    std::error_code ec;
+    for (fs::recursive_directory_iterator it(options_.root, ec), end;
+         !ec && it != end;
+         it.increment(ec)) {
+      if (!it->is_regular_file(ec)) continue;
+      const std::string ext = it->path().extension().string();
+      if (ext != ".bvh" && ext != ".gz" && ext != ".npy") continue;
+      const int64_t size = static_cast<int64_t>(it->file_size(ec));
+      (ext == ".gz" ? gzip : plain) += ec ? 0 : size;
+      ++files;
+    }
+    int64_t bytes = memory::IngestFileBytes(plain, gzip);
+    // HumanML3D has a features and a joints file per motion.
+    const int64_t items = options_.source == "humanml3d" ? files / 2 : files;
+    if (options_.max_motions > 0 && items > options_.max_motions)
+      bytes = bytes / items * options_.max_motions;
+    return bytes;
+  }
 
   StageReport Run(const RunContext& ctx) override {
     std::unique_ptr<IngestSource> source = MakeSource();

@@ -21,6 +21,16 @@ std::string Trim(const std::string& s) {
   return s.substr(b, s.find_last_not_of(ws) - b + 1);
 }
 
+// Digits without the zeros that leave their value unchanged: leading ones of
+// a whole part, trailing ones of a fraction.
+std::string StripLeadingZeros(const std::string& digits) {
+  const size_t first = digits.find_first_not_of('0');
+  return first == std::string::npos ? "" : digits.substr(first);
+}
+std::string StripTrailingZeros(const std::string& digits) {
+  return digits.substr(0, digits.find_last_not_of('0') + 1);  // npos + 1 = 0
+}
+
 // A time as written: sign, digits before and after the point.
 struct Decimal {
   bool negative = false;
@@ -30,6 +40,19 @@ struct Decimal {
   int Rounded() const {
     const int w = whole.empty() ? 0 : std::atoi(whole.c_str());
     return w + (!fraction.empty() && fraction[0] >= '5' ? 1 : 0);
+  }
+  // -1, 0 or 1 as the written number is below, equal to or above `other`
+  // (both >= 0). Exact on the digits, like Rounded(): the doubles would call
+  // 1.49999999999999999999 equal to 1.5 although it rounds to 1, not 2.
+  int Compare(const Decimal& other) const {
+    const std::string a = StripLeadingZeros(whole);
+    const std::string b = StripLeadingZeros(other.whole);
+    if (a.size() != b.size()) return a.size() < b.size() ? -1 : 1;
+    if (a != b) return a < b ? -1 : 1;
+    // Fraction digits compare as text once trailing zeros are dropped.
+    const std::string f = StripTrailingZeros(fraction);
+    const std::string g = StripTrailingZeros(other.fraction);
+    return f == g ? 0 : (f < g ? -1 : 1);
   }
 };
 
@@ -228,7 +251,7 @@ class Parser {
     }
     if (item->start.negative || item->end.negative)
       Fail(*item, "negative time: times count seconds from 0");
-    if (item->end.value <= item->start.value)
+    if (item->end.Compare(item->start) <= 0)
       Fail(*item, "END must be greater than START, got " + s);
     if (item->end.value > kMaxTimelineSeconds) {
       Fail(*item,
@@ -247,20 +270,20 @@ class Parser {
   // Sorts by start (then end, then position) and rejects any overlap.
   void CheckOverlaps(std::vector<Item>* items) const {
     std::sort(items->begin(), items->end(), [](const Item& a, const Item& b) {
-      if (a.start.value != b.start.value) return a.start.value < b.start.value;
-      if (a.end.value != b.end.value) return a.end.value < b.end.value;
+      if (const int c = a.start.Compare(b.start)) return c < 0;
+      if (const int c = a.end.Compare(b.end)) return c < 0;
       return a.position < b.position;
     });
     const Item* reach = nullptr;  // the item ending last so far
     for (const Item& item : *items) {
-      if (reach != nullptr && item.start.value < reach->end.value) {
+      if (reach != nullptr && item.start.Compare(reach->end) < 0) {
         const Item& later = item.position > reach->position ? item : *reach;
         const Item& other = item.position > reach->position ? *reach : item;
         Fail(later,
              "overlaps item " + std::to_string(other.position) + " " +
                  Quote(other.text));
       }
-      if (reach == nullptr || item.end.value > reach->end.value) reach = &item;
+      if (reach == nullptr || item.end.Compare(reach->end) > 0) reach = &item;
     }
   }
 

@@ -11,6 +11,7 @@
 #include "pipeline/core/file_util.h"
 #include "pipeline/core/sha256.h"
 #include "stages/report/gates.h"
+#include "stages/report/multiaction_table.h"
 #include "stages/report/table3.h"
 
 namespace comand::report {
@@ -73,7 +74,7 @@ class ReportStage : public Stage {
     }
   }
   const char* Name() const override { return "report"; }
-  std::string CodeVersion() const override { return "1"; }
+  std::string CodeVersion() const override { return "2"; }
   // The gates file's content (not its path) decides the outputs.
   Json Params() const override { return {{"gates_sha256", gates_hash_}}; }
   StageReport Run(const RunContext& ctx) override;
@@ -105,6 +106,16 @@ StageReport ReportStage::Run(const RunContext& ctx) {
   WriteFileAtomic((ctx.stage_dir / "table1.md").string(),
                   ReadFile(table1.string()));
   report.outputs.push_back("table1.md");
+  // Multi-action scoring (older evaluate outputs have none).
+  const fs::path multiaction_path =
+      ctx.InputDir("evaluate") / "multiaction.json";
+  Json multiaction;
+  if (fs::exists(multiaction_path)) {
+    multiaction = ReadJson(multiaction_path.string());
+    WriteFileAtomic((ctx.stage_dir / "multiaction.md").string(),
+                    FormatMultiActionTable(multiaction));
+    report.outputs.push_back("multiaction.md");
+  }
 
   // Gates, each against its stage's report.
   std::vector<GateResult> results;
@@ -126,10 +137,11 @@ StageReport ReportStage::Run(const RunContext& ctx) {
     results.push_back(r);
   }
   const bool passed = failures.empty();
-  const Json out = {{"table3", metrics},
-                    {"clusters", ClustersSummary(clusters)},
-                    {"gates", gates_json},
-                    {"passed", passed}};
+  Json out = {{"table3", metrics},
+              {"clusters", ClustersSummary(clusters)},
+              {"gates", gates_json},
+              {"passed", passed}};
+  if (!multiaction.is_null()) out["multiaction"] = multiaction;
   WriteJson((ctx.stage_dir / "report.json").string(), out);
   report.outputs.push_back("report.json");
 

@@ -1,13 +1,18 @@
 #pragma once
 // The `report` stage (architecture.md §1): the paper's tables of this run and
 // the metric gates of continuous evaluation. Reads evaluate/metrics.json,
+// evaluate/multiaction.json,
 // clusters/report.json and clusters/report.md (and, for gates, any upstream
 // stage's JSON report). Outputs in report/:
 //   table3.md    Table 3: our rows, then the published rows apart
 //   table1.md    Table 1: the cluster table and ablation (clusters/report.md)
+//   multiaction.md  the multi-action table (stages/report/multiaction_table.h)
+//                of evaluate/multiaction.json, when the evaluate stage wrote
+//                one
 //   report.json  {"table3": metrics.json, "clusters": {k, n_windows, label,
-//                nmi, ari, purity, nmi_verb, ablation}, "gates": [{name,
-//                metric, value, min, max, passed, message}], "passed"}
+//                nmi, ari, purity, nmi_verb, ablation}, "multiaction":
+//                evaluate/multiaction.json, "gates": [{name, metric, value,
+//                min, max, passed, message}], "passed"}
 // Each run also appends one JSON line to WORKDIR/history.jsonl (time,
 // config, gate values, the rows' headline metrics) so trends can be plotted;
 // the history is a log, not an output: no hash covers it.

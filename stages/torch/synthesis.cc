@@ -151,8 +151,8 @@ RowMatrixXf TimelineLatents(Models& m,
                            "cluster " + std::to_string(seg.value) +
                                " has no member windows");
         }
-        std::mt19937_64 rng(SegmentSeed(request.seed, static_cast<int>(s)));
-        const int32_t row = members[rng() % members.size()];
+        const int32_t row =
+            DrawSegmentMember(members, request.seed, static_cast<int>(s));
         if (row < 0 || row >= table.norm.rows()) {
           throw InputError(
               clusters_path,
@@ -183,14 +183,29 @@ uint64_t SegmentSeed(uint64_t seed, int segment) {
   return z ^ (z >> 31);
 }
 
+int32_t DrawSegmentMember(const std::vector<int32_t>& members,
+                          uint64_t seed,
+                          int segment) {
+  CHECK(!members.empty());
+  std::mt19937_64 rng(SegmentSeed(seed, segment));
+  return members[rng() % members.size()];
+}
+
 RowMatrixXf LatentsToJoints(L2mModel& model,
                             const RowMatrixXf& latents,
                             int64_t frames,
                             const stages::MotionStore& store,
                             const torch::Device& device,
                             const std::string& source) {
-  const RowMatrixXf x =
-      ToMatrix(DecodeLatents(model, ToTensor(latents).to(device), frames));
+  return MotionFeaturesToJoints(
+      ToMatrix(DecodeLatents(model, ToTensor(latents).to(device), frames)),
+      store,
+      source);
+}
+
+RowMatrixXf MotionFeaturesToJoints(const RowMatrixXf& x,
+                                   const stages::MotionStore& store,
+                                   const std::string& source) {
   CHECK_EQ(x.cols(), kMotionDims);
   RowMatrixXf features = RowMatrixXf::Zero(x.rows(), 263);
   const Eigen::RowVectorXf mean = store.mean.head(kMotionDims).transpose();

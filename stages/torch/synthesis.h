@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include <torch/types.h>
 
@@ -14,6 +15,13 @@
 #include "stages/torch/l2m_model.h"
 
 namespace comand::torch_stages {
+
+// Joint positions [T, 66] of normalised 67-d motion features [T, 67] (the
+// L2M output): un-normalised with the store's mean/std, padded to 263 and
+// recovered (motion::RecoverFromRic). `source` names the motion in errors.
+RowMatrixXf MotionFeaturesToJoints(const RowMatrixXf& normalised,
+                                   const stages::MotionStore& store,
+                                   const std::string& source);
 
 // Joint positions [frames, 66] of normalised latents [J, 3C]: one L2M decode
 // of `frames` frames on `device`, the 67-d rows un-normalised with the
@@ -37,5 +45,11 @@ RowMatrixXf Synthesize(const SynthesisRequest& request);
 
 // The seed of the member draw of timeline segment `segment`.
 uint64_t SegmentSeed(uint64_t seed, int segment);
+
+// The member latent row a cluster segment repeats: members[i] with i drawn
+// by std::mt19937_64(SegmentSeed(seed, segment)). `members` is not empty.
+int32_t DrawSegmentMember(const std::vector<int32_t>& members,
+                          uint64_t seed,
+                          int segment);
 
 }  // namespace comand::torch_stages

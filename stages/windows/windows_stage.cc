@@ -2,6 +2,7 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/hdf5_io.h"
+#include "pipeline/memory_estimate.h"
 #include "stages/ingest/motion_store.h"
 #include "stages/pae/pae_options.h"
 #include "stages/windows/windows.h"
@@ -24,6 +25,11 @@ class WindowsStage : public Stage {
   Json Params() const override {
     return {{"train_stride", options_.train_stride},
             {"window_length", options_.window_length}};
+  }
+  // The store it reads (memory::WindowsBytes of its frame count).
+  int64_t EstimateMemoryBytes(const RunContext& ctx) const override {
+    return memory::WindowsBytes(
+        memory::StoreFrames((ctx.InputDir("ingest") / "motions.h5").string()));
   }
 
   StageReport Run(const RunContext& ctx) override {

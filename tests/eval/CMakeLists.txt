@@ -7,6 +7,7 @@ comand_add_test(NAME comand_eval_tests LABEL eval
     legacy_random_test.cc
     metrics_command_test.cc
     metrics_test.cc
+    multiaction_test.cc
     protocol_test.cc
     reference_test.cc
   DEPS comand_eval comand_core)

@@ -2,6 +2,7 @@
 # `comand embed` and training (label eval_torch; `ctest -L torch` matches it).
 comand_add_test(NAME comand_eval_torch_tests LABEL eval_torch TIMEOUT 600
   SRCS
+    action_classifier_test.cc
     evaluator_model_test.cc
     evaluator_train_test.cc
   DEPS comand_eval_torch)

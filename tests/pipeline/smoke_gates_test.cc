@@ -64,7 +64,7 @@ TEST(SmokeGates, WholeGraphPassesItsGatesAndFailsABrokenOne) {
   EXPECT_LT(real["fid"].get<double>(), 0.1);
   const Json report = ReadJson(work + "/report/report.json");
   EXPECT_TRUE(report["passed"].get<bool>());
-  EXPECT_EQ(report["gates"].size(), 7u);
+  EXPECT_EQ(report["gates"].size(), 10u);
   // The generated rows: above chance, matched with a multimodality from
   // stochastic matching, plain deterministic.
   for (const char* method : {"comand", "comand_matched"}) {
@@ -77,6 +77,30 @@ TEST(SmokeGates, WholeGraphPassesItsGatesAndFailsABrokenOne) {
   const std::string table = ReadFile(work + "/evaluate/table3.md");
   EXPECT_NE(table.find("| Real (this run) |"), std::string::npos) << table;
   EXPECT_EQ(HistoryLines(work), 1);
+
+  // Multi-action scoring: both settings of 100 sequences, every figure in
+  // range, the table in evaluate/ and report/.
+  const Json ma = ReadJson(work + "/evaluate/multiaction.json");
+  ASSERT_FALSE(ma.contains("skipped")) << ma.dump();
+  ASSERT_EQ(ma["settings"].size(), 2u);
+  EXPECT_GE(ma["actions"].size(), 3u);
+  for (const Json& setting : ma["settings"]) {
+    EXPECT_EQ(setting["sequences"], 100);
+    const int n = setting["actions_per_sequence"].get<int>();
+    for (const char* method : {"comand", "crossfade"}) {
+      const Json& row = setting[method];
+      EXPECT_EQ(row["segments"], 100 * n) << method;
+      for (const char* key : {"segment_accuracy", "sequence_accuracy"}) {
+        EXPECT_GE(row[key].get<double>(), 0.0) << method << key;
+        EXPECT_LE(row[key].get<double>(), 1.0) << method << key;
+      }
+      EXPECT_GT(row["transition_jerk"].get<double>(), 0.0) << method;
+      EXPECT_GE(row["foot_skating"].get<double>(), 0.0) << method;
+    }
+  }
+  EXPECT_TRUE(report.contains("multiaction"));
+  const std::string ma_table = ReadFile(work + "/report/multiaction.md");
+  EXPECT_NE(ma_table.find("| 3 | crossfade |"), std::string::npos) << ma_table;
 
   // An impossible floor: only `report` reruns, and the run fails with the
   // metric, the gate and the value.

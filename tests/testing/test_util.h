@@ -38,4 +38,24 @@ bool RunProcess(const std::vector<std::string>& argv, int kill_after_ms = -1);
 bool RunProcessKilledWhen(const std::vector<std::string>& argv,
                           const std::function<bool()>& kill_when);
 
+// How a process ended, with its stdout and stderr kept apart.
+struct ProcessResult {
+  bool exited = false;  // ended by exit(); false when killed by a signal
+  int exit_code = -1;   // exit status when `exited`
+  int signal = 0;       // the signal that ended it when !exited
+  std::string out, err;
+  // "exit 1" or "signal 6 (Aborted)", for messages.
+  std::string Describe() const;
+};
+
+// Runs `argv` (argv[0] is the program path, no shell) with `cwd` as its
+// working directory when not empty, and returns how it ended with both
+// streams. The child's stdin is /dev/null.
+ProcessResult RunCaptured(const std::vector<std::string>& argv,
+                          const std::string& cwd = "");
+
+// RunCaptured on `<build>/comand ARGS...`.
+ProcessResult RunComandCaptured(const std::vector<std::string>& args,
+                                const std::string& cwd = "");
+
 }  // namespace comand::testing

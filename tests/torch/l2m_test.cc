@@ -63,6 +63,8 @@ double InferenceLoss(L2mModel& model, const L2mBatch& b) {
   return loss;
 }
 
+// models.md §7 / issue #8: overfitting a handful of motions with dropout 0
+// drives the inference loss to <= 0.05x its initial value within 1,000 steps.
 TEST(L2m, OverfitsATinySet) {
   at::set_num_threads(1);
   torch::manual_seed(0);
@@ -73,17 +75,22 @@ TEST(L2m, OverfitsATinySet) {
   torch::optim::AdamW opt(model->parameters(),
                           torch::optim::AdamWOptions(1e-3));
   const double initial = InferenceLoss(model, batch);
-  for (int step = 0; step < 300; ++step) {
-    opt.zero_grad();
-    model->Loss(batch).total.backward();
-    opt.step();
+  double final_loss = initial;
+  int step = 0;
+  while (step < 1000 && final_loss > 0.05 * initial) {
+    for (int k = 0; k < 50; ++k, ++step) {
+      opt.zero_grad();
+      model->Loss(batch).total.backward();
+      opt.step();
+    }
+    final_loss = InferenceLoss(model, batch);
   }
-  const double final_loss = InferenceLoss(model, batch);
-  std::printf("L2M overfit: inference loss %.4f -> %.4f (x%.3f)\n",
+  std::printf("L2M overfit: inference loss %.4f -> %.4f (x%.3f) in %d steps\n",
               initial,
               final_loss,
-              final_loss / initial);
-  EXPECT_LT(final_loss, 0.3 * initial);
+              final_loss / initial,
+              step);
+  EXPECT_LE(final_loss, 0.05 * initial);
 }
 
 TEST(L2m, LossTermsAndMaskedPadding) {
@@ -215,17 +222,23 @@ TEST(T2l, LossFallsOnATinyTask) {
   torch::optim::AdamW opt(model->parameters(),
                           torch::optim::AdamWOptions(1e-3));
   const double initial = eval_loss();
-  for (int step = 0; step < 300; ++step) {
-    opt.zero_grad();
-    model->Loss(text, latents, valid).total.backward();
-    opt.step();
+  double final_loss = initial;
+  int step = 0;
+  while (step < 1000 && final_loss > 0.05 * initial) {
+    for (int k = 0; k < 50; ++k, ++step) {
+      opt.zero_grad();
+      model->Loss(text, latents, valid).total.backward();
+      opt.step();
+    }
+    final_loss = eval_loss();
   }
-  const double final_loss = eval_loss();
-  std::printf("T2L tiny task: inference loss %.4f -> %.4f (x%.3f)\n",
-              initial,
-              final_loss,
-              final_loss / initial);
-  EXPECT_LT(final_loss, 0.5 * initial);
+  std::printf(
+      "T2L tiny task: inference loss %.4f -> %.4f (x%.3f) in %d steps\n",
+      initial,
+      final_loss,
+      final_loss / initial,
+      step);
+  EXPECT_LE(final_loss, 0.05 * initial);
 }
 
 // The loop on a synthetic set: 16 clips, batch 8 (2 steps per epoch).

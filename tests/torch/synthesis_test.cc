@@ -6,6 +6,7 @@
 // folder, <tmp>/comand_test/SynthesisSmokeRun, made under a file lock; a
 // later `comand run` on it only re-runs stages that are out of date.
 
+#include <algorithm>
 #include <cmath>
 #include <filesystem>
 #include <fstream>
@@ -179,6 +180,43 @@ TEST_F(SynthesisTest, ComposeClusterIdsAndBvh) {
   const std::string back = Out("back.npy");
   ASSERT_EQ(RunComand("bvh --in " + out + " --out " + back).status, 0);
   EXPECT_EQ(ReadNpy(back).shape[0], 60);
+}
+
+// Issue #8's figure in miniature: one command composes 9 s of three
+// different cluster actions; the BVH parses back to the same 180 frames,
+// its root path within a few centimetres of the .npy joints (IK on the
+// target skeleton changes bone lengths, not the trajectory).
+TEST_F(SynthesisTest, NineSecondsOfThreeActionsToBvhAndBack) {
+  const Json report = ReadJson(run_ + "/clusters/report.json");
+  std::string spec;
+  for (int i = 0; i < 3; ++i) {
+    spec += (i ? "," : "") + report["clusters"][i]["name"].get<std::string>() +
+            "@" + std::to_string(3 * i) + "-" + std::to_string(3 * i + 3);
+  }
+  const std::string base =
+      "compose --run " + run_ + " --timeline '" + spec + "' --seed 3 --out ";
+  const std::string npy = Out("three.npy"), bvh = Out("three.bvh");
+  testing::CommandResult r = RunComand(base + npy);
+  ASSERT_EQ(r.status, 0) << r.output;
+  r = RunComand(base + bvh);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const std::string back = Out("three_back.npy");
+  r = RunComand("bvh --in " + bvh + " --out " + back);
+  ASSERT_EQ(r.status, 0) << r.output;
+  const NpyArray joints = ReadNpy(npy), parsed = ReadNpy(back);
+  ASSERT_EQ(joints.shape, (std::vector<int64_t>{180, 22, 3}));
+  ASSERT_EQ(parsed.shape, joints.shape);
+  double worst = 0;
+  for (int64_t t = 0; t < 180; ++t) {
+    double sq = 0;
+    for (int d = 0; d < 3; ++d) {
+      const double e =
+          parsed.Data<float>()[t * 66 + d] - joints.Data<float>()[t * 66 + d];
+      sq += e * e;
+    }
+    worst = std::max(worst, std::sqrt(sq));
+  }
+  EXPECT_LT(worst, 0.05) << "root distance, m";
 }
 
 TEST_F(SynthesisTest, BadTimelineWritesNothing) {

@@ -49,6 +49,16 @@ RowMatrixXd BvhClipToHumanMl3dJoints(const BvhClip& clip,
                                      const std::string& source) {
   if (clip.NumFrames() < 1)
     throw InputError(source, "Frames", "the clip has no frames");
+  // A huge Frame Time would resample to more frames than memory (or an int)
+  // holds: 2 frames 1e300 s apart.
+  const double seconds = (clip.NumFrames() - 1) * clip.frame_time;
+  if (seconds > kMaxBvhImportSeconds) {
+    std::ostringstream problem;
+    problem << clip.NumFrames() << " frames of " << clip.frame_time
+            << " s last " << seconds << " s, longer than the "
+            << kMaxBvhImportSeconds << " s an imported clip may last";
+    throw InputError(source, "Frame Time", problem.str());
+  }
   const ResolvedMapping resolved = ResolveMapping(mapping, clip, source);
   const RowMatrixXd joints =
       ApplyMapping(resolved, ComputeWorldPositions(clip), options.scale);

@@ -36,11 +36,15 @@ JointMapping MappingFromOptions(const BvhImportOptions& options,
                                 const std::string& source,
                                 const std::string& section = "bvh");
 
+// The longest clip the import accepts, (frames - 1) · Frame Time in seconds.
+constexpr double kMaxBvhImportSeconds = 3600.0;
+
 // A parsed clip → [M, 66] float64: target joint j of output frame k at
 // columns 3j..3j+2, in file units × options.scale, at options.target_fps
 // (the source rate comes from the clip's Frame Time, FpsFromFrameTime).
-// Throws InputError(source, ...) for a clip without frames or a mapping
-// joint the clip lacks; `source` names the clip.
+// Throws InputError(source, ...) for a clip without frames, one longer than
+// kMaxBvhImportSeconds or a mapping joint the clip lacks; `source` names the
+// clip.
 RowMatrixXd BvhClipToHumanMl3dJoints(const BvhClip& clip,
                                      const JointMapping& mapping,
                                      const BvhImportOptions& options,

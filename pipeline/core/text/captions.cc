@@ -1,8 +1,10 @@
 #include "pipeline/core/text/captions.h"
 
+#include <algorithm>
 #include <cctype>
 #include <charconv>
 #include <cmath>
+#include <limits>
 #include <sstream>
 
 #include "pipeline/core/error.h"
@@ -190,9 +192,16 @@ bool CoversWholeMotion(const Caption& caption) {
 }
 
 std::pair<int, int> FrameRange(const Caption& caption, int fps) {
-  // Python's int() truncates toward zero; the times are >= 0.
-  return {static_cast<int>(caption.start * fps),
-          static_cast<int>(caption.end * fps)};
+  // Python's int() truncates toward zero; the times are >= 0. A frame past
+  // the int range (a time of 1e300 s) is clamped to it, since converting it
+  // would be undefined; the callers clip the range to the motion anyway.
+  const auto frame = [fps](double seconds) {
+    return static_cast<int>(
+        std::clamp(seconds * fps,
+                   static_cast<double>(std::numeric_limits<int>::min()),
+                   static_cast<double>(std::numeric_limits<int>::max())));
+  };
+  return {frame(caption.start), frame(caption.end)};
 }
 
 std::string MirrorText(const std::string& text) {

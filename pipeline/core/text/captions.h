@@ -51,8 +51,9 @@ std::vector<Caption> ReadCaptionFile(const std::string& path,
 bool CoversWholeMotion(const Caption& caption);
 
 // The caption's feature frames [int(start·fps), int(end·fps)) as a
-// {begin, end} pair, truncating like Python's int(). For a whole-motion
-// caption this is {0, 0}: check CoversWholeMotion() first.
+// {begin, end} pair, truncating like Python's int() and clamping to the int
+// range. For a whole-motion caption this is {0, 0}: check
+// CoversWholeMotion() first.
 std::pair<int, int> FrameRange(const Caption& caption, int fps = 20);
 
 // Mirrors one word or phrase: left <-> right, leftward(s) <-> rightward(s),
