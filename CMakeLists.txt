@@ -77,28 +77,34 @@ target_include_directories(comand_hdf5 SYSTEM INTERFACE ${HDF5_INCLUDE_DIRS})
 target_link_libraries(comand_hdf5 INTERFACE ${HDF5_LIBRARIES} ${HDF5_CXX_LIBRARIES})
 target_compile_definitions(comand_hdf5 INTERFACE ${HDF5_DEFINITIONS})
 
+# Dependencies point one way (style.md §2): core <- libraries <- stages <-
+# engine and CLI. Each folder has its own CMakeLists.
 add_subdirectory(pipeline/core)
 add_subdirectory(pipeline/core/motion)
 add_subdirectory(pipeline/core/synth)
 add_subdirectory(pipeline/core/text)
 add_subdirectory(pipeline/core/mocap)
-# Modules with their own targets: clustering, t-SNE, inverse kinematics and
-# the evaluation math (each folder has its own CMakeLists).
-foreach(module stages/clusters stages/tsne ik eval stages/matching)
-  if(EXISTS ${PROJECT_SOURCE_DIR}/${module}/CMakeLists.txt)
-    add_subdirectory(${module})
-  endif()
-endforeach()
-add_subdirectory(stages)
 if(COMAND_WITH_TORCH)
   find_package(Torch REQUIRED)
-  add_subdirectory(stages/torch)
-  # The evaluator networks (linked into the torch plugin by stages/torch).
-  if(EXISTS ${PROJECT_SOURCE_DIR}/eval/torch/CMakeLists.txt)
-    add_subdirectory(eval/torch)
-  endif()
+  # The libtorch precompiled header: one target owns it, every torch target
+  # reuses it (style.md §13, comand_add_torch_library).
+  add_library(comand_torch_pch STATIC ${PROJECT_SOURCE_DIR}/cmake/torch_pch.cc)
+  target_link_libraries(comand_torch_pch PUBLIC torch OpenMP::OpenMP_CXX)
+  set_target_properties(comand_torch_pch PROPERTIES POSITION_INDEPENDENT_CODE ON)
+  target_compile_options(comand_torch_pch PRIVATE -Wall -Wextra)
+  target_precompile_headers(comand_torch_pch PRIVATE
+    <torch/types.h>
+    <torch/nn/module.h>
+    <torch/nn/modules/conv.h>
+    <torch/nn/modules/linear.h>
+    <torch/serialize.h>)
 endif()
-add_subdirectory(pipeline)
+# Libraries several stages share, then one folder per stage (stages/).
+add_subdirectory(ik)
+add_subdirectory(eval)
+add_subdirectory(stages)
+add_subdirectory(pipeline/engine)
+add_subdirectory(pipeline/cli)
 if(COMAND_BUILD_TESTS)
   add_subdirectory(tests)
 endif()

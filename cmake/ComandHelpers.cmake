@@ -30,3 +30,15 @@ function(comand_add_test)
     PROPERTIES LABELS ${ARG_LABEL} TIMEOUT ${ARG_TIMEOUT}
     DISCOVERY_TIMEOUT 60)
 endfunction()
+
+# comand_add_torch_library(NAME n SRCS ... PUBLIC_DEPS ... PRIVATE_DEPS ...):
+# a library that includes libtorch headers, reusing the one precompiled
+# header (comand_torch_pch, top-level CMakeLists.txt). Only torch/ sub-targets, eval/torch and
+# stages/nn use it.
+function(comand_add_torch_library)
+  cmake_parse_arguments(ARG "" "NAME" "SRCS;PUBLIC_DEPS;PRIVATE_DEPS" ${ARGN})
+  comand_add_library(NAME ${ARG_NAME} SRCS ${ARG_SRCS}
+    PUBLIC_DEPS ${ARG_PUBLIC_DEPS} torch OpenMP::OpenMP_CXX
+    PRIVATE_DEPS ${ARG_PRIVATE_DEPS})
+  target_precompile_headers(${ARG_NAME} REUSE_FROM comand_torch_pch)
+endfunction()

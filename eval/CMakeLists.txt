@@ -22,3 +22,8 @@ comand_add_library(NAME comand_eval
     LAPACK::LAPACK
     BLAS::BLAS
 )
+
+# The evaluator networks (libtorch; linked only into the torch plugin).
+if(COMAND_WITH_TORCH)
+  add_subdirectory(torch)
+endif()

@@ -1,39 +1,33 @@
-# comand_stages: the stages without libtorch (ingest, ...). Torch stages are
-# in stages/torch.
-comand_add_library(NAME comand_stages
-  SRCS
-    clusters/cluster_naming.cc
-    clusters/clusters_stage.cc
-    evaluate/evaluate_options.cc
-    evaluate/test_items.cc
-    generate/generate_options.cc
-    generate/generation_cache.cc
-    generate/ik_stage.cc
-    ingest/bvh_source.cc
-    ingest/humanml3d_source.cc
-    ingest/ingest_options.cc
-    ingest/ingest_source.cc
-    ingest/ingest_stage.cc
-    ingest/motion_store.cc
-    ingest/splits.cc
-    ingest/synthetic_source.cc
-    pae/pae_options.cc
-    report/gates.cc
-    report/report_stage.cc
-    report/multiaction_table.cc
-    report/table3.cc
-    windows/windows.cc
-    windows/windows_stage.cc
-  PUBLIC_DEPS
-    comand_core
-    comand_clusters
-    comand_ik
-    comand_matching
-    comand_tsne
-    comand_motion
-    comand_mocap
-    comand_synth
-    comand_text
-  PRIVATE_DEPS
-    comand_hdf5
-)
+# The stages, one folder each (named as `comand status` prints them), and the
+# libraries several of them share (style.md §2). A stage folder holds its
+# options, its body and, when it needs libtorch, a torch/ part: a second
+# target that only the plugin links (pipeline/engine/torch_plugin.cc).
+#
+# Shared libraries: k-means, t-SNE, nearest-neighbour matching, and (torch)
+# the transformer blocks, torch runtime and training loop in nn/.
+add_subdirectory(kmeans)
+add_subdirectory(tsne)
+add_subdirectory(matching)
+if(COMAND_WITH_TORCH)
+  add_subdirectory(nn)
+endif()
+
+# The stages in graph order (pipeline/engine/stage_table.cc).
+set(COMAND_STAGE_FOLDERS
+  ingest windows pae latents clusters l2m t2l generate ik evaluator evaluate report)
+foreach(stage ${COMAND_STAGE_FOLDERS})
+  add_subdirectory(${stage})
+endforeach()
+
+# comand_stages: every stage's torch-free target (the engine's registry,
+# status and config validation); comand_torch: every stage's torch target.
+add_library(comand_stages INTERFACE)
+add_library(comand_torch INTERFACE)
+foreach(stage ${COMAND_STAGE_FOLDERS})
+  if(TARGET comand_stage_${stage})
+    target_link_libraries(comand_stages INTERFACE comand_stage_${stage})
+  endif()
+  if(TARGET comand_stage_${stage}_torch)
+    target_link_libraries(comand_torch INTERFACE comand_stage_${stage}_torch)
+  endif()
+endforeach()

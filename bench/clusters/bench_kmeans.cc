@@ -17,7 +17,7 @@
 #include <string>
 
 #include "pipeline/core/npy_io.h"
-#include "stages/clusters/kmeans.h"
+#include "stages/kmeans/kmeans.h"
 
 namespace {
 

@@ -1,5 +1,5 @@
 # comand_bench_eval_torch: evaluator embeddings per second against the Python
-# reference (tests/eval_torch/evaluator_reference.py); reuses the torch PCH.
+# reference (tests/eval/torch/evaluator_reference.py); reuses the torch PCH.
 add_executable(comand_bench_eval_torch bench_eval_torch.cc)
 target_link_libraries(comand_bench_eval_torch PRIVATE comand_eval_torch glog::glog)
 target_compile_options(comand_bench_eval_torch PRIVATE -Wall -Wextra)

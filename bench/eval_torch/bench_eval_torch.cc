@@ -1,6 +1,6 @@
 // comand_bench_eval_torch: evaluator embeddings per second (eval/torch),
 // ours (libtorch C++) against the same Python model on the same inputs in
-// the same run (tests/eval_torch/evaluator_reference.py bench).
+// the same run (tests/eval/torch/evaluator_reference.py bench).
 //
 // Prints one Markdown row per cell, `| suite | measurement | ours | reference
 // | ratio |` (no header: scripts/bench.sh adds it); ratio = ours / reference
@@ -86,7 +86,7 @@ int Run(int argc, char** argv) {
   }
   const std::string src = COMAND_SOURCE_DIR;
   const std::string py =
-      "/usr/bin/python3 " + src + "/tests/eval_torch/evaluator_reference.py";
+      "/usr/bin/python3 " + src + "/tests/eval/torch/evaluator_reference.py";
   const fs::path dir = fs::temp_directory_path() /
                        ("comand_bench_eval_torch_" + std::to_string(getpid()));
   fs::create_directories(dir);

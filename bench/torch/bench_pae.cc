@@ -27,9 +27,9 @@
 #include <glog/logging.h>
 
 #include "pipeline/core/error.h"
-#include "stages/torch/pae_model.h"
-#include "stages/torch/pae_train.h"
-#include "stages/torch/torch_runtime.h"
+#include "stages/nn/torch_runtime.h"
+#include "stages/pae/torch/pae_model.h"
+#include "stages/pae/torch/pae_train.h"
 
 namespace {
 

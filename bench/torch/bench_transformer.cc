@@ -27,9 +27,9 @@
 #include "pipeline/core/eigen_types.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/motion/recover.h"
-#include "stages/torch/l2m_model.h"
-#include "stages/torch/t2l_model.h"
-#include "stages/torch/torch_runtime.h"
+#include "stages/l2m/torch/l2m_model.h"
+#include "stages/nn/torch_runtime.h"
+#include "stages/t2l/torch/t2l_model.h"
 
 namespace {
 

@@ -15,7 +15,7 @@
 #include "pipeline/core/error.h"
 #include "pipeline/core/hdf5_io.h"
 #include "pipeline/core/npy_io.h"
-#include "stages/torch/torch_runtime.h"
+#include "stages/nn/torch_runtime.h"
 
 namespace comand::eval_torch {
 namespace {

@@ -15,7 +15,7 @@
 #include "pipeline/core/file_util.h"
 #include "pipeline/core/logging.h"
 #include "pipeline/core/text/pos.h"
-#include "stages/torch/pae_train.h"
+#include "stages/pae/torch/pae_train.h"
 
 namespace comand::eval_torch {
 namespace {

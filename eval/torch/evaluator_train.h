@@ -37,10 +37,10 @@
 #include <torch/types.h>
 
 #include "eval/torch/evaluator_model.h"
-#include "eval/torch/evaluator_options.h"
 #include "pipeline/core/eigen_types.h"
 #include "pipeline/core/json_io.h"
 #include "pipeline/core/text/captions.h"
+#include "stages/evaluator/evaluator_options.h"
 
 namespace comand {
 class CheckpointStore;

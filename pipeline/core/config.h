@@ -75,7 +75,7 @@ struct GlobalOptions {
   uint64_t seed = 0;           // base of every seed in the run
   // Resident memory the run may use, in MiB (2^20 bytes); 0: no limit. The
   // runner refuses a stage whose estimate exceeds it and fails one whose
-  // peak RSS did (pipeline/memory_estimate.h).
+  // peak RSS did (pipeline/engine/memory_estimate.h).
   int64_t memory_limit_mb = 0;
 };
 

@@ -1,15 +1,14 @@
-# comand_clusters: k-means (k-means++ seeding, Hamerly-accelerated Lloyd) and
-# label-agreement metrics (models.md §6).
-comand_add_library(NAME comand_clusters
+# The clusters stage: k-means on the latents, cluster names from captions,
+# t-SNE picture, label agreement and the feature ablation.
+comand_add_library(NAME comand_stage_clusters
   SRCS
-    kmeans.cc
-    kmeans_distances.cc
-    label_metrics.cc
+    cluster_naming.cc
+    clusters_stage.cc
   PUBLIC_DEPS
-    comand_core
-  PRIVATE_DEPS
-    OpenMP::OpenMP_CXX
+    comand_stage_ingest
+    comand_stage_pae
+    comand_stage_windows
+    comand_kmeans
+    comand_tsne
+    comand_ik
 )
-# Distances are a multiply and an add, never contracted to an FMA, so the
-# kernels' clones and the scalar reference give the same bits (kmeans_distances.h).
-target_compile_options(comand_clusters PRIVATE -ffp-contract=off)

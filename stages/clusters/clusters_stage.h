@@ -20,8 +20,8 @@
 #include <memory>
 #include <string>
 
-#include "pipeline/stage.h"
-#include "stages/clusters/kmeans.h"
+#include "pipeline/engine/stage.h"
+#include "stages/kmeans/kmeans.h"
 
 namespace comand::clusters {
 

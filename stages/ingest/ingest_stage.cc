@@ -11,7 +11,7 @@
 #include "pipeline/core/logging.h"
 #include "pipeline/core/motion/stats.h"
 #include "pipeline/core/parallel.h"
-#include "pipeline/memory_estimate.h"
+#include "pipeline/engine/memory_estimate.h"
 #include "stages/ingest/ingest_source.h"
 #include "stages/ingest/splits.h"
 

@@ -11,7 +11,7 @@
 
 #include <memory>
 
-#include "pipeline/stage.h"
+#include "pipeline/engine/stage.h"
 
 namespace comand::stages {
 

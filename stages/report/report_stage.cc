@@ -10,9 +10,9 @@
 #include "pipeline/core/error.h"
 #include "pipeline/core/file_util.h"
 #include "pipeline/core/sha256.h"
+#include "stages/evaluate/multiaction_table.h"
+#include "stages/evaluate/table3.h"
 #include "stages/report/gates.h"
-#include "stages/report/multiaction_table.h"
-#include "stages/report/table3.h"
 
 namespace comand::report {
 namespace fs = std::filesystem;

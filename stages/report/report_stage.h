@@ -6,7 +6,8 @@
 // stage's JSON report). Outputs in report/:
 //   table3.md    Table 3: our rows, then the published rows apart
 //   table1.md    Table 1: the cluster table and ablation (clusters/report.md)
-//   multiaction.md  the multi-action table (stages/report/multiaction_table.h)
+//   multiaction.md  the multi-action table
+//   (stages/evaluate/multiaction_table.h)
 //                of evaluate/multiaction.json, when the evaluate stage wrote
 //                one
 //   report.json  {"table3": metrics.json, "clusters": {k, n_windows, label,
@@ -26,7 +27,7 @@
 #include <memory>
 #include <string>
 
-#include "pipeline/stage.h"
+#include "pipeline/engine/stage.h"
 
 namespace comand::report {
 

@@ -2,7 +2,7 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/hdf5_io.h"
-#include "pipeline/memory_estimate.h"
+#include "pipeline/engine/memory_estimate.h"
 #include "stages/ingest/motion_store.h"
 #include "stages/pae/pae_options.h"
 #include "stages/windows/windows.h"

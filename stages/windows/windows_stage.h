@@ -9,7 +9,7 @@
 
 #include <memory>
 
-#include "pipeline/stage.h"
+#include "pipeline/engine/stage.h"
 
 namespace comand::stages {
 

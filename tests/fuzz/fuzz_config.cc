@@ -1,14 +1,15 @@
 // Fuzzes the config path of `comand run` and `comand status` up to, not
-// including, running a stage (pipeline/core/config.h, pipeline/runner.h):
-// YAML parsing, --set overrides, the globals, every stage's option reader
-// and Check(), and the unknown-section check. The input is YAML text; after
-// a NUL byte, each further NUL-separated piece is one `--set key=value`.
+// including, running a stage (pipeline/core/config.h,
+// pipeline/engine/runner.h): YAML parsing, --set overrides, the globals, every
+// stage's option reader and Check(), and the unknown-section check. The input
+// is YAML text; after a NUL byte, each further NUL-separated piece is one
+// `--set key=value`.
 
 #include <vector>
 
 #include "pipeline/core/config.h"
-#include "pipeline/registry.h"
-#include "pipeline/runner.h"
+#include "pipeline/engine/registry.h"
+#include "pipeline/engine/runner.h"
 #include "tests/fuzz/fuzz_targets.h"
 
 namespace comand::fuzz {

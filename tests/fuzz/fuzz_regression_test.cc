@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <fstream>
 #include <limits>
+#include <ostream>
 #include <sstream>
 #include <utility>
 #include <vector>
@@ -38,6 +39,9 @@ const Target kTargets[] = {
     {"word_vectors_json", FuzzWordVectorsJson},
     {"hdf5_reader", FuzzHdf5Reader},
 };
+
+// Names the parameter in test output ("GetParam() = npy").
+void PrintTo(const Target& target, std::ostream* os) { *os << target.name; }
 
 std::string ReadBytes(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
@@ -81,27 +85,25 @@ TEST(FuzzFindings, FrameRangeClampsTimesPastTheIntRange) {
                            std::numeric_limits<int>::max()));
 }
 
+// "bvh_gzip" -> "BvhGzip": test names have no underscores.
+std::string TestName(const ::testing::TestParamInfo<Target>& info) {
+  std::string name;
+  bool upper = true;
+  for (const char* c = info.param.name; *c != '\0'; ++c) {
+    if (*c == '_') {
+      upper = true;
+      continue;
+    }
+    name += upper ? static_cast<char>(std::toupper(*c)) : *c;
+    upper = false;
+  }
+  return name;
+}
+
 INSTANTIATE_TEST_SUITE_P(Targets,
                          FuzzRegressionTest,
                          ::testing::ValuesIn(kTargets),
-                         [](const ::testing::TestParamInfo<Target>& info) {
-                           // "bvh_gzip" -> "BvhGzip" (test names have no
-                           // underscores).
-                           std::string name;
-                           bool upper = true;
-                           for (const char* c = info.param.name; *c != '\0';
-                                ++c) {
-                             if (*c == '_') {
-                               upper = true;
-                             } else {
-                               name += upper
-                                           ? static_cast<char>(std::toupper(*c))
-                                           : *c;
-                               upper = false;
-                             }
-                           }
-                           return name;
-                         });
+                         TestName);
 
 }  // namespace
 }  // namespace comand::fuzz

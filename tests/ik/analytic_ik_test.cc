@@ -10,7 +10,7 @@
 #include "pipeline/core/motion/feature_layout.h"
 #include "pipeline/core/motion/features.h"
 #include "pipeline/core/motion/recover.h"
-#include "tests/motion/golden_util.h"
+#include "tests/pipeline/core/motion/golden_util.h"
 
 namespace comand::ik {
 namespace {

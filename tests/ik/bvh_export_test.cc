@@ -7,7 +7,7 @@
 #include "pipeline/core/mocap/bvh.h"
 #include "pipeline/core/mocap/fk.h"
 #include "pipeline/core/motion/recover.h"
-#include "tests/motion/golden_util.h"
+#include "tests/pipeline/core/motion/golden_util.h"
 #include "tests/testing/test_util.h"
 
 namespace comand::ik {

@@ -11,7 +11,7 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/motion/recover.h"
-#include "tests/motion/golden_util.h"
+#include "tests/pipeline/core/motion/golden_util.h"
 
 namespace comand::ik {
 namespace {

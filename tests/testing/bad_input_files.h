@@ -1,5 +1,5 @@
 #pragma once
-// Helpers of the bad-input tests (tests/pipeline/bad_input_test.cc): broken
+// Helpers of the bad-input tests (tests/e2e/bad_input_test.cc): broken
 // files written byte by byte, and the checks of a clean rejection. Compiled
 // into the test binaries that use them (they need comand_core).
 

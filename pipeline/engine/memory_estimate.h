@@ -1,0 +1,161 @@
+#pragma once
+// Memory estimates of the stages, checked against the top-level config key
+// `memory_limit_mb` before a stage starts (pipeline/engine/runner.h).
+//
+// Each estimate is the resident memory, in bytes, that a stage adds to the
+// process at its peak, from the sizes of its inputs: the big arrays it holds
+// at once, not every small buffer. They are deliberately simple upper-bound
+// style formulas; timing.json's `peak_rss_mb` records what a stage really
+// used. 0 means "unknown": the stage is not refused before it starts, but the
+// runner still fails it when its peak RSS exceeds the limit.
+//
+// The inline formulas below are used by the stages' own
+// Stage::EstimateMemoryBytes() overrides (ingest, windows, clusters; header
+// only, so comand_stages needs no link to comand_engine). The torch stages
+// run in the plugin and are estimated by name in the runner:
+// EstimateTorchStageBytes(), defined in comand_engine with the RSS probes.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "pipeline/core/error.h"
+#include "pipeline/core/hdf5_io.h"
+
+namespace comand {
+
+struct RunContext;
+
+namespace memory {
+
+constexpr int64_t kMiB = int64_t{1} << 20;
+constexpr int64_t kFloatBytes = 4;
+constexpr int64_t kFeatureDims = 263;     // HumanML3D features per frame
+constexpr int64_t kJointValues = 66;      // 22 joints x 3 per frame
+constexpr int64_t kPaeInputDims = 67;     // the PAE's normalised input (D)
+constexpr int64_t kFramesPerSecond = 20;  // motion store frame rate
+constexpr int64_t kMaxEvalRows = 196;     // an evaluator input's padded length
+// What mapping libtorch adds to a process (the first torch stage pays it;
+// pipeline/engine/torch_plugin_api.h: ~160 MB).
+constexpr int64_t kTorchRuntimeBytes = 150 * kMiB;
+
+// The motion store in memory (ReadMotionStore): joints and features of
+// `frames` frames, f32.
+inline int64_t StoreBytes(int64_t frames) {
+  return frames * (kFeatureDims + kJointValues) * kFloatBytes;
+}
+
+// ingest from files: the loaded items and the assembled store both hold
+// every frame (2x the input), a gzip file inflates about 6x first.
+inline int64_t IngestFileBytes(int64_t plain_bytes, int64_t gzip_bytes) {
+  return 2 * (plain_bytes + 6 * gzip_bytes);
+}
+
+// ingest from the synthetic generator: at most `max_frames_total` frames
+// (motions x max length, doubled by mirroring), held three times at the
+// peak (generated items, the store, the HDF5 write buffer).
+inline int64_t IngestSyntheticBytes(int64_t max_frames_total) {
+  return 3 * StoreBytes(max_frames_total);
+}
+
+// windows: the store it reads (plus the reader's copy); the windows
+// themselves are three i32 per window.
+inline int64_t WindowsBytes(int64_t frames) {
+  return 2 * StoreBytes(frames) + 3 * 4 * frames;
+}
+
+// pae / latents: the store (the stage holds it) plus the windows in flight:
+// the stages gather [batch, 67, window_length] f32 windows one batch at a
+// time (training batches; validation and latent passes of 256), never all
+// at once; 8x for the network's activations, gradients and Adam state.
+inline int64_t PaeBytes(int64_t frames, int64_t batch, int64_t window_length) {
+  return StoreBytes(frames) +
+         8 * batch * window_length * kPaeInputDims * kFloatBytes;
+}
+
+// clusters: the store, the [n, d] feature matrices (k-means, its distance
+// table to k centroids, the ablation's raw windows [n, 67, window_length]
+// twice when `raw_windows`) and t-SNE (TsneBytes).
+inline int64_t ClustersBytes(int64_t frames,
+                             int64_t n,
+                             int64_t d,
+                             int64_t k,
+                             int64_t window_length,
+                             bool raw_windows) {
+  int64_t bytes = StoreBytes(frames) + 4 * n * d * kFloatBytes + 8 * n * k;
+  if (raw_windows) bytes += 2 * n * kPaeInputDims * window_length * kFloatBytes;
+  return bytes;
+}
+
+// t-SNE of n points (stages/tsne/tsne.h): the exact path (n < exact_below)
+// holds all-pairs affinities, about 40 n^2 bytes; the Barnes-Hut path a
+// sparse P of 3 * perplexity + 1 neighbours per point (value, index and the
+// symmetrised copy: ~48 bytes each) and the kNN distances of one row block.
+inline int64_t TsneBytes(int64_t n, double perplexity, int64_t exact_below) {
+  if (n < exact_below) return 40 * n * n;
+  const int64_t neighbours = static_cast<int64_t>(3 * perplexity) + 1;
+  return 48 * n * neighbours + 8 * n * 256;
+}
+
+// evaluate: the store, the generation cache after IK and the evaluator's
+// weights file (their file sizes, read into memory twice at most), a batch
+// of `batch` padded evaluator inputs [batch, 196, 263] f32 with the
+// encoders' activations (4x), and the embeddings of `rows` test draws
+// (items x crops_per_item) for the real and the generated rows, the texts
+// included (4 rows of at most 512 f32 each).
+inline int64_t EvaluateBytes(int64_t frames,
+                             int64_t file_bytes,
+                             int64_t rows,
+                             int64_t batch) {
+  return StoreBytes(frames) + 2 * file_bytes +
+         4 * batch * kMaxEvalRows * kFeatureDims * kFloatBytes +
+         4 * rows * 512 * kFloatBytes;
+}
+
+// The shape of dataset `name` in the HDF5 file `path`, read from the file's
+// metadata only; empty when the file or dataset cannot be read (the stage
+// itself reports that problem when it runs).
+inline std::vector<int64_t> DatasetShape(const std::string& path,
+                                         const std::string& name) {
+  try {
+    const Hdf5Reader reader(path);
+    if (!reader.Has(name)) return {};
+    return reader.Shape(name);
+  } catch (const InputError&) {
+    return {};
+  }
+}
+
+// The first dimension of that dataset; 0 when unreadable.
+inline int64_t DatasetRows(const std::string& path, const std::string& name) {
+  const std::vector<int64_t> shape = DatasetShape(path, name);
+  return shape.empty() ? 0 : shape[0];
+}
+
+// The frame count of a motion store (`ingest/motions.h5`: rows of /features).
+inline int64_t StoreFrames(const std::string& motions_h5) {
+  return DatasetRows(motions_h5, "/features");
+}
+
+}  // namespace memory
+
+// Defined in comand_engine (pipeline/engine/memory_estimate.cc):
+
+// Resets this process's peak resident set (VmHWM) to its current RSS by
+// writing "5" to /proc/self/clear_refs (Linux >= 4.0). false when the
+// kernel refuses; VmHWM then stays the peak since the process started.
+bool ResetPeakRss();
+// VmHWM (peak) and VmRSS (current) of this process from /proc/self/status,
+// in bytes; -1 when unavailable.
+int64_t PeakRssBytes();
+int64_t CurrentRssBytes();
+
+// The estimate of a torch stage from its inputs in context.work_dir:
+// kTorchRuntimeBytes while libtorch is not mapped yet, plus PaeBytes (pae,
+// latents) or EvaluateBytes (evaluate); the stage parts are 0 when an input
+// cannot be read (the stage itself then reports the problem). 0 for a stage
+// that does not run in the torch plugin.
+int64_t EstimateTorchStageBytes(const std::string& stage,
+                                const RunContext& context);
+
+}  // namespace comand

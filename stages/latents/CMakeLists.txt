@@ -1,0 +1,10 @@
+# The latents stage: A, F, B (and P) of every latent window, from the trained
+# PAE (torch only; its options are the pae section).
+if(COMAND_WITH_TORCH)
+  comand_add_torch_library(NAME comand_stage_latents_torch
+    SRCS
+      torch/latents_stage.cc
+    PUBLIC_DEPS
+      comand_stage_pae_torch
+  )
+endif()

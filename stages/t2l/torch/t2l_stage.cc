@@ -1,0 +1,204 @@
+#include "stages/t2l/torch/t2l_stage.h"
+
+#include <algorithm>
+#include <cmath>
+
+#include <glog/logging.h>
+#include <torch/serialize.h>
+
+#include "pipeline/core/error.h"
+#include "pipeline/core/file_util.h"
+#include "pipeline/core/json_io.h"
+#include "stages/l2m/torch/l2m_stage.h"
+#include "stages/nn/torch_runtime.h"
+#include "stages/nn/train_loop.h"
+#include "stages/t2l/torch/t2l_model.h"
+#include "stages/windows/windows.h"
+
+namespace comand::torch_stages {
+namespace {
+
+// One usable caption of a clip: its codes and its latent run.
+struct CaptionTarget {
+  std::vector<int64_t> codes;
+  int64_t latent0 = 0, latents = 0;  // relative to the clip's first latent
+};
+
+struct T2lClip {
+  DualClip clip;
+  std::vector<CaptionTarget> captions;
+};
+
+std::vector<T2lClip> WithCaptions(const stages::MotionStore& store,
+                                  const std::vector<DualClip>& clips,
+                                  const T2lTextBackend& backend) {
+  std::vector<T2lClip> out;
+  for (const DualClip& c : clips) {
+    T2lClip t{c, {}};
+    for (const auto& cap : store.motions[c.motion].captions) {
+      CaptionTarget target;
+      target.latents = c.latents;
+      if (!(cap.start == 0 && cap.end == 0)) {
+        const int64_t a = static_cast<int64_t>(cap.start * 20);
+        const int64_t b =
+            std::min<int64_t>(static_cast<int64_t>(cap.end * 20), c.frames);
+        if (b - a < 40 || b - a >= 200) continue;
+        target.latent0 =
+            std::min<int64_t>(c.latents - 1, std::llround(a / 20.0));
+        target.latents = std::min<int64_t>(stages::NumLatents(b - a),
+                                           c.latents - target.latent0);
+      }
+      target.codes = backend.Encode(backend.Words(cap));
+      t.captions.push_back(std::move(target));
+    }
+    if (!t.captions.empty()) out.push_back(std::move(t));
+  }
+  return out;
+}
+
+struct Batch {
+  T2lText text;
+  torch::Tensor latents, valid;
+};
+
+// A padded batch; training picks each clip's caption from *rng, validation
+// (rng == nullptr) takes the first.
+Batch MakeBatch(const LatentTable& table,
+                const std::vector<T2lClip>& clips,
+                const std::vector<int64_t>& idx,
+                const T2lTextBackend& backend,
+                std::mt19937_64* rng,
+                torch::Device device) {
+  const int64_t b = static_cast<int64_t>(idx.size()), c = table.dim();
+  std::vector<const CaptionTarget*> picked;
+  int64_t j_max = 0;
+  for (int64_t i : idx) {
+    const auto& caps = clips[i].captions;
+    const size_t k =
+        rng ? static_cast<size_t>(std::uniform_int_distribution<int64_t>(
+                  0, static_cast<int64_t>(caps.size()) - 1)(*rng))
+            : 0;
+    picked.push_back(&caps[k]);
+    j_max = std::max(j_max, caps[k].latents);
+  }
+  torch::Tensor latents = torch::zeros({b, j_max, c});
+  torch::Tensor valid = torch::zeros({b, j_max}, torch::kBool);
+  float* l = latents.data_ptr<float>();
+  bool* v = valid.data_ptr<bool>();
+  std::vector<const std::vector<int64_t>*> codes;
+  for (int64_t s = 0; s < b; ++s) {
+    const CaptionTarget& t = *picked[s];
+    const float* src =
+        table.norm.data() + (clips[idx[s]].clip.latent_begin + t.latent0) * c;
+    std::copy(src, src + t.latents * c, l + s * j_max * c);
+    std::fill(v + s * j_max, v + s * j_max + t.latents, true);
+    codes.push_back(&t.codes);
+  }
+  Batch out;
+  out.text = backend.Batch(codes, device);
+  out.latents = latents.to(device);
+  out.valid = valid.to(device);
+  return out;
+}
+
+}  // namespace
+
+StageReport RunT2lStage(const RunContext& ctx) {
+  const stages::T2lOptions options =
+      stages::ReadT2lOptions(ctx.config->Section("t2l"));
+  const torch::Device device = ParseDevice(ctx.config_path, ctx.device);
+  const stages::MotionStore store =
+      stages::ReadMotionStore((ctx.InputDir("ingest") / "motions.h5").string());
+  const std::string latents_path =
+      (ctx.InputDir("latents") / "latents.h5").string();
+  const LatentTable table = ReadLatentTable(latents_path);
+  const T2lTextBackend backend(options);
+  const std::vector<T2lClip> train = WithCaptions(
+      store,
+      SelectClips(store, table, stages::Split::kTrain, latents_path),
+      backend);
+  const std::vector<T2lClip> val =
+      WithCaptions(store,
+                   SelectClips(store, table, stages::Split::kVal, latents_path),
+                   backend);
+  if (train.empty())
+    throw InputError(ctx.config_path,
+                     "t2l",
+                     "no captioned training clips with 40 <= N < 200 frames");
+  if (val.empty())
+    LOG(WARNING) << "t2l: no validation clips; the last epoch is kept";
+
+  torch::manual_seed(ctx.seed);
+  T2lModel model(options, table.dim());
+  model->to(device);
+  const int64_t parameters = CountParameters(*model);
+  LOG(INFO) << "t2l: " << parameters << " parameters, " << train.size()
+            << " training clips, " << val.size() << " validation clips";
+
+  TrainLoopSpec spec;
+  spec.name = "t2l";
+  spec.model = model.ptr();
+  spec.num_samples = static_cast<int64_t>(train.size());
+  spec.batch_size = options.batch_size;
+  spec.epochs = options.epochs;
+  spec.steps = options.steps;
+  spec.seed = ctx.seed;
+  spec.lr = options.lr;
+  spec.weight_decay = options.weight_decay;
+  spec.train_loss = [&](const std::vector<int64_t>& idx, std::mt19937_64* rng) {
+    const Batch b = MakeBatch(table, train, idx, backend, rng, device);
+    return model->Loss(b.text, b.latents, b.valid).total;
+  };
+  spec.val_loss = [&]() -> double {
+    if (val.empty()) return std::nan("");
+    double sum = 0, count = 0;
+    const auto bs = static_cast<size_t>(options.batch_size);
+    for (size_t s = 0; s < val.size(); s += bs) {
+      std::vector<int64_t> idx;
+      for (size_t i = s; i < std::min(val.size(), s + bs); ++i)
+        idx.push_back(static_cast<int64_t>(i));
+      const Batch b = MakeBatch(table, val, idx, backend, nullptr, device);
+      const double w = b.valid.sum().item<double>();
+      sum += w *
+             MaskedSmoothL1(model->Predict(b.text, b.valid), b.latents, b.valid)
+                 .item<double>();
+      count += w;
+    }
+    return sum / count;
+  };
+  const TrainLoopResult r = RunTrainLoop(spec, ctx.checkpoints);
+
+  model->to(torch::kCPU);
+  const std::string out = (ctx.stage_dir / "model.pt").string();
+  const std::string tmp = TempPathFor(out);
+  torch::save(model, tmp);
+  CommitFile(tmp, out);
+  WriteJson((ctx.stage_dir / "model.json").string(), T2lModelJson(model));
+  const Json train_json = {{"epochs", r.epochs},
+                           {"kept_epoch", r.kept_epoch},
+                           {"parameters", parameters},
+                           {"train_clips", train.size()},
+                           {"val_clips", val.size()},
+                           {"steps", r.total_steps},
+                           {"steps_per_epoch", r.steps_per_epoch},
+                           {"latent_dim", table.dim()},
+                           {"text_features", options.text_features},
+                           {"val_loss_kind", "SL1(D(E_txt(text)), l) masked"}};
+  WriteJson((ctx.stage_dir / "train.json").string(), train_json);
+
+  StageReport report;
+  report.outputs = {"model.pt", "model.json", "train.json"};
+  report.num_items = r.total_steps;
+  const Json& last = r.epochs.back();
+  report.summary = {{"final_train_loss", last["train_loss"]},
+                    {"final_val_loss", last["val_loss"]},
+                    {"first_train_loss", r.epochs.front()["train_loss"]},
+                    {"kept_epoch", r.kept_epoch},
+                    {"parameters", parameters},
+                    {"train_clips", train.size()}};
+  report.timing = {{"seconds_per_step", r.seconds_per_step},
+                   {"resumed_from_step", r.resumed_from_step}};
+  return report;
+}
+
+}  // namespace comand::torch_stages
