@@ -64,7 +64,7 @@ SANITIZER_ENV = OMP_WAIT_POLICY=PASSIVE \
 # Without libtorch the torch tests are not built (label torch); the pipeline
 # tests below run the torch plugin (libcomand_torch.so) without a torch label,
 # and the startup timing test cannot hold its 50 ms under ASan.
-ASAN_EXCLUDE = ^(Command\.TorchInfo|KillResume\.EveryKillPoint|Manifold\.|Clusters\.SmokeReport|SmokeGates\.|Startup\.)
+ASAN_EXCLUDE = ^(Command\.TorchInfo|KillResume\.EveryKillPoint|Manifold\.|Quiet\.|Clusters\.SmokeReport|SmokeGates\.|Startup\.)
 
 test-asan:
 	cmake -S . -B build-asan -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCOMAND_SANITIZE=ON -DCOMAND_WITH_TORCH=OFF -DCOMAND_BUILD_BENCH=OFF

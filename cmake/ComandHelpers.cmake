@@ -1,3 +1,5 @@
+include(StageTable)
+
 # Helpers shared by every module's CMakeLists: one static library per module,
 # one GoogleTest binary per module (style.md §2, §12, §13).
 

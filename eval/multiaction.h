@@ -1,4 +1,5 @@
 #pragma once
+// clang-format off
 // Multi-action scoring: the torch-free parts of the automatic counterpart of
 // the paper's Table 2 user study (written by the evaluate stage to
 // evaluate/multiaction.json; the classifier is eval/torch/).
@@ -20,6 +21,7 @@
 //   baseline         real clips of the same actions concatenated with a
 //                    linear cross-fade of the motion features
 //                    (CrossFadeConcat)
+// clang-format on
 
 #include <cstdint>
 #include <vector>

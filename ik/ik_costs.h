@@ -1,4 +1,5 @@
 #pragma once
+// clang-format off
 // Ceres residuals of the IK fit (solver.h). Unknowns per frame t: the root
 // position [3] and the local rotation Q[t, c] [4] (unit quaternion on
 // ceres::QuaternionManifold) of every joint c = 1..21; the root rotation
@@ -15,6 +16,7 @@
 // the analytic swing-only solution. The first two are autodiff functors
 // with fixed sizes (one template instance per path depth); the acceleration
 // term is linear and has its constant Jacobian written out.
+// clang-format on
 
 #include <array>
 #include <tuple>

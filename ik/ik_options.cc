@@ -51,4 +51,20 @@ IkOptions ReadIkOptions(const ConfigNode& n) {
   return o;
 }
 
+Json IkOptions::ToJson() const {
+  return {{"method", method},
+          {"position_weight", position_weight},
+          {"rotation_smoothness_weight", rotation_smoothness_weight},
+          {"root_smoothness_weight", root_smoothness_weight},
+          {"twist_weight", twist_weight},
+          {"loss", loss},
+          {"loss_scale", loss_scale},
+          {"max_iterations", max_iterations},
+          {"function_tolerance", function_tolerance},
+          {"gradient_tolerance", gradient_tolerance},
+          {"parameter_tolerance", parameter_tolerance},
+          {"linear_solver", linear_solver},
+          {"foot_threshold", foot_threshold}};
+}
+
 }  // namespace comand::ik

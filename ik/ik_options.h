@@ -6,6 +6,7 @@
 #include <string>
 
 #include "pipeline/core/config.h"
+#include "pipeline/core/json_io.h"
 
 namespace comand::ik {
 
@@ -34,6 +35,8 @@ struct IkOptions {
 
   // Throws InputError naming the first bad field of `node` (its section).
   void Check(const ConfigNode& node) const;
+  // The resolved options (the ik stage's params).
+  Json ToJson() const;
 };
 
 // Reads the `ik` section: absent keys keep their defaults, unknown keys are

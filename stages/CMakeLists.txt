@@ -12,9 +12,13 @@ if(COMAND_WITH_TORCH)
   add_subdirectory(nn)
 endif()
 
-# The stages in graph order (pipeline/engine/stage_table.cc).
+# THE list of stages, in graph order (inputs before their users). The stage
+# table, the plugin dispatch and the code versions are generated from it
+# (pipeline/engine/stage_table.h): adding a stage is its folder plus its
+# name here.
 set(COMAND_STAGE_FOLDERS
   ingest windows pae latents clusters l2m t2l generate ik evaluator evaluate report)
+set(COMAND_STAGE_FOLDERS ${COMAND_STAGE_FOLDERS} PARENT_SCOPE)
 foreach(stage ${COMAND_STAGE_FOLDERS})
   add_subdirectory(${stage})
 endforeach()

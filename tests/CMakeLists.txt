@@ -136,11 +136,13 @@ comand_add_test(NAME comand_pipeline_tests LABEL pipeline
     e2e/bad_input_test.cc
     e2e/manifold_test.cc
     e2e/memory_limit_test.cc
+    e2e/quiet_test.cc
     e2e/smoke_gates_test.cc
     pipeline/cli/command_test.cc
     pipeline/cli/ik_command_test.cc
     pipeline/cli/metrics_command_test.cc
     pipeline/cli/motion_command_test.cc
+    pipeline/engine/code_version_test.cc
     pipeline/engine/kill_resume_test.cc
     pipeline/engine/runner_test.cc
   DEPS comand_fake_stages comand_stages comand_testing_data comand_ik comand_eval)

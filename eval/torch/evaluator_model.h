@@ -1,4 +1,5 @@
 #pragma once
+// clang-format off
 // The text-to-motion evaluator networks (evaluation.md §3) and the project's
 // evaluator weights file.
 //
@@ -36,6 +37,7 @@
 //   weights came from), and for information dim_pose, dim_word,
 //   movement_hidden, movement_latent, motion_hidden, text_hidden,
 //   embedding_size.
+// clang-format on
 
 #include <cstdint>
 #include <string>

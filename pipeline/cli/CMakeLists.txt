@@ -7,7 +7,6 @@ comand_add_library(NAME comand_cli
     ik_command.cc
     metrics_command.cc
     motion_commands.cc
-    pending_commands.cc
     synthesis_commands.cc
     torch_info_command.cc
   PUBLIC_DEPS

@@ -24,7 +24,6 @@ int RunCommand(int argc, char** argv) {
   });
   AddGraphCommands(&app);
   AddMotionCommands(&app);
-  AddPendingCommands(&app);
   AddSynthesisCommands(&app);
   AddIkCommand(&app);
   AddMetricsCommand(&app);

@@ -14,18 +14,11 @@ int RunCommand(int argc, char** argv);
 
 void AddGraphCommands(CLI::App* app);      // run, status
 void AddMotionCommands(CLI::App* app);     // features, recover, bvh
-void AddPendingCommands(CLI::App* app);    // none pending now
 void AddSynthesisCommands(CLI::App* app);  // generate, compose
 void AddIkCommand(CLI::App* app);          // ik (ik_command.cc)
 void AddMetricsCommand(CLI::App* app);     // metrics (metrics_command.cc)
 void AddEmbedCommand(CLI::App* app);       // embed (embed_command.cc)
 
-// A subcommand that is not built yet: `comand NAME` says so, naming the
-// issue in `planned`, and exits non-zero.
-void AddPending(CLI::App* app,
-                const char* name,
-                const char* what,
-                const char* planned);
 void AddTorchInfoCommand(CLI::App* app);  // torch-info
 
 }  // namespace comand

@@ -13,6 +13,7 @@
 #include "pipeline/cli/commands.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/file_util.h"
+#include "pipeline/core/logging.h"
 #include "pipeline/engine/torch_loader.h"
 
 namespace comand {
@@ -86,7 +87,8 @@ void AddEmbedCommand(CLI::App* app) {
   sub->add_option("--device", r->device, "cpu, cuda or cuda:N");
   sub->callback([r] {
     const TorchPluginApi& api = LoadTorchPlugin();
-    const std::string problem = api.configure(r->threads, r->device);
+    const std::string problem =
+        api.configure(r->threads, r->device, GetVerbosity());
     if (!problem.empty()) throw InputError("--device", "", problem);
     EmbedAtomically(api, *r);
   });

@@ -25,14 +25,8 @@ void DoRun(const GraphArgs& a) {
   const Registry registry = DefaultRegistry();
   Runner runner(registry, config, {a.work_dir, a.until, a.force});
   const RunSummary s = runner.Run();
-  std::string not_built;
-  for (const auto& n : s.not_built)
-    not_built += (not_built.empty() ? "" : ", ") + n;
-  if (!not_built.empty())
-    LOG(WARNING) << "not built in this version (skipped): " << not_built;
   LOG(INFO) << "run " << config.name() << ": " << s.ran.size()
-            << " stages ran, " << s.reused.size() << " reused, "
-            << s.not_built.size() << " not built; outputs in "
+            << " stages ran, " << s.reused.size() << " reused; outputs in "
             << runner.work_dir().string();
 }
 
@@ -40,15 +34,8 @@ void DoStatus(const GraphArgs& a) {
   const Config config = Config::Load(a.config, a.sets);
   const Registry registry = DefaultRegistry();
   Runner runner(registry, config, {a.work_dir, "", {}});
-  std::string not_built;
-  for (const StageStatus& s : runner.Status()) {
+  for (const StageStatus& s : runner.Status())
     std::cout << FormatStatus(s) << "\n";
-    if (s.state == StageState::kMissing && !s.reason.empty()) {
-      not_built += (not_built.empty() ? "" : ", ") + s.name;
-    }
-  }
-  if (!not_built.empty())
-    LOG(INFO) << "not built in this version: " << not_built;
 }
 
 }  // namespace

@@ -25,6 +25,7 @@
 #include "pipeline/cli/commands.h"
 #include "pipeline/core/config.h"
 #include "pipeline/core/error.h"
+#include "pipeline/core/logging.h"
 #include "pipeline/core/npy_io.h"
 #include "pipeline/engine/torch_loader.h"
 
@@ -71,7 +72,7 @@ void RunSynthesis(const std::string& command, const SynthesisArgs& a) {
 
   const TorchPluginApi& api = LoadTorchPlugin();
   const std::string problem =
-      api.configure(a.request.threads, a.request.device);
+      api.configure(a.request.threads, a.request.device, GetVerbosity());
   if (!problem.empty()) throw InputError("--device", "", problem);
   const RowMatrixXf joints = api.synthesize(a.request);  // [T, 66]
   const int64_t frames = joints.rows();

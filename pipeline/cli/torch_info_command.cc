@@ -7,6 +7,7 @@
 
 #include "pipeline/cli/commands.h"
 #include "pipeline/core/error.h"
+#include "pipeline/core/logging.h"
 #include "pipeline/engine/torch_loader.h"
 
 namespace comand {
@@ -23,7 +24,8 @@ void AddTorchInfoCommand(CLI::App* app) {
   sub->add_option("--device", *device, "Device to check: cpu, cuda, cuda:N");
   sub->callback([threads, device] {
     const TorchPluginApi& api = LoadTorchPlugin();
-    const std::string problem = api.configure(*threads, *device);
+    const std::string problem =
+        api.configure(*threads, *device, GetVerbosity());
     if (!problem.empty()) throw InputError("--device", "", problem);
     std::cout << "libtorch " << api.libtorch_version() << "\n"
               << "threads " << api.num_threads() << "\n"

@@ -9,13 +9,14 @@
 // used. 0 means "unknown": the stage is not refused before it starts, but the
 // runner still fails it when its peak RSS exceeds the limit.
 //
-// The inline formulas below are used by the stages' own
-// Stage::EstimateMemoryBytes() overrides (ingest, windows, clusters; header
-// only, so comand_stages needs no link to comand_engine). The torch stages
-// run in the plugin and are estimated by name in the runner:
-// EstimateTorchStageBytes(), defined in comand_engine with the RSS probes.
+// The inline formulas below are what each stage's StageSpec::memory
+// (stages/<stage>/<stage>_stage.cc) combines; header only, so the stage
+// targets need no link to comand_engine. Every stage must declare one
+// (pipeline/engine/stage.h); for a torch stage the engine adds
+// kTorchRuntimeBytes while libtorch is not mapped yet.
 
 #include <cstdint>
+#include <filesystem>
 #include <string>
 #include <vector>
 
@@ -23,8 +24,6 @@
 #include "pipeline/core/hdf5_io.h"
 
 namespace comand {
-
-struct RunContext;
 
 namespace memory {
 
@@ -112,6 +111,37 @@ inline int64_t EvaluateBytes(int64_t frames,
          4 * rows * 512 * kFloatBytes;
 }
 
+// ik: the generated joints of the cache (`cache_bytes`, f32) as f64 for the
+// solver (2x), the fitted 263-d features (263/66 = 4x) and the output cache
+// being assembled (4x): about 12 times the input file.
+inline int64_t IkBytes(int64_t cache_bytes) { return 12 * cache_bytes; }
+
+// A transformer of `parameters` weights trained with Adam(W): weights,
+// gradients and both moments (16 bytes per weight), plus the activations a
+// backward pass keeps for `batch` sequences of `length` steps through
+// `layers` layers of width `width`, feed-forward `ff` and `heads` attention
+// maps (about 12 width + 2 ff + 2 heads·length floats per position and
+// layer: inputs of the projections, the attention probabilities, dropout
+// masks and the feed-forward hidden state).
+inline int64_t TransformerTrainingBytes(int64_t parameters,
+                                        int64_t batch,
+                                        int64_t length,
+                                        int64_t layers,
+                                        int64_t width,
+                                        int64_t ff,
+                                        int64_t heads) {
+  return 16 * parameters + kFloatBytes * batch * length * layers *
+                               (12 * width + 2 * ff + 2 * heads * length);
+}
+
+// The weights of a transformer encoder-decoder stack: `layers` layers of
+// attention (4 width^2) and feed-forward (2 width ff) weights.
+inline int64_t TransformerParameters(int64_t layers,
+                                     int64_t width,
+                                     int64_t ff) {
+  return layers * (4 * width * width + 2 * width * ff);
+}
+
 // The shape of dataset `name` in the HDF5 file `path`, read from the file's
 // metadata only; empty when the file or dataset cannot be read (the stage
 // itself reports that problem when it runs).
@@ -137,6 +167,13 @@ inline int64_t StoreFrames(const std::string& motions_h5) {
   return DatasetRows(motions_h5, "/features");
 }
 
+// The size of file `path` in bytes; 0 when it cannot be read.
+inline int64_t FileBytes(const std::string& path) {
+  std::error_code ec;
+  const auto size = std::filesystem::file_size(path, ec);
+  return ec ? 0 : static_cast<int64_t>(size);
+}
+
 }  // namespace memory
 
 // Defined in comand_engine (pipeline/engine/memory_estimate.cc):
@@ -149,13 +186,5 @@ bool ResetPeakRss();
 // in bytes; -1 when unavailable.
 int64_t PeakRssBytes();
 int64_t CurrentRssBytes();
-
-// The estimate of a torch stage from its inputs in context.work_dir:
-// kTorchRuntimeBytes while libtorch is not mapped yet, plus PaeBytes (pae,
-// latents) or EvaluateBytes (evaluate); the stage parts are 0 when an input
-// cannot be read (the stage itself then reports the problem). 0 for a stage
-// that does not run in the torch plugin.
-int64_t EstimateTorchStageBytes(const std::string& stage,
-                                const RunContext& context);
 
 }  // namespace comand

@@ -6,18 +6,11 @@
 #include <glog/logging.h>
 
 #include "pipeline/core/error.h"
-#include "pipeline/engine/torch_stage.h"
-#include "stages/clusters/clusters_stage.h"
-#include "stages/evaluate/evaluate_options.h"
-#include "stages/evaluator/evaluator_options.h"
-#include "stages/generate/generate_options.h"
-#include "stages/ik/ik_stage.h"
-#include "stages/ingest/ingest_stage.h"
-#include "stages/l2m/l2m_options.h"
-#include "stages/pae/pae_options.h"
-#include "stages/report/report_stage.h"
-#include "stages/t2l/t2l_options.h"
-#include "stages/windows/windows_stage.h"
+#include "pipeline/core/logging.h"
+#include "pipeline/core/parallel.h"
+#include "pipeline/engine/memory_estimate.h"
+#include "pipeline/engine/stage_table.h"
+#include "pipeline/engine/torch_loader.h"
 
 namespace comand {
 
@@ -68,101 +61,71 @@ std::vector<std::string> Registry::Closure(const std::string& source,
 
 namespace {
 
-using Factory = std::function<std::unique_ptr<Stage>(const Config&)>;
+class SpecStage : public Stage {
+ public:
+  SpecStage(const StageTableRow& row, const Config& config)
+      : spec_(row.spec),
+        torch_(row.torch),
+        run_(row.run),
+        params_(spec_.params(config)),
+        checkpoints_(spec_.checkpoints != nullptr &&
+                     spec_.checkpoints(config)) {
+    if (torch_) {
+      params_["threads"] = EffectiveThreads(config.global().threads);
+      params_["device"] = config.global().device;
+    }
+  }
+  const char* Name() const override { return spec_.name; }
+  Json Params() const override { return params_; }
+  std::string CodeVersion() const override {
+    return StageCodeVersion(spec_.name);
+  }
+  bool UsesCheckpoints() const override { return checkpoints_; }
+  // The stage's own estimate, plus what mapping libtorch adds to the process
+  // when the first torch stage of a run loads the plugin.
+  int64_t EstimateMemoryBytes(const RunContext& ctx) const override {
+    const int64_t runtime =
+        torch_ && !TorchLoaded() ? memory::kTorchRuntimeBytes : 0;
+    return runtime + spec_.memory(ctx);
+  }
+  StageReport Run(const RunContext& ctx) override {
+    if (!torch_) return run_(ctx);
+    const TorchPluginApi& api = LoadTorchPlugin();
+    const std::string problem =
+        api.configure(ctx.num_threads, ctx.device, GetVerbosity());
+    if (!problem.empty()) throw InputError(ctx.config_path, "device", problem);
+    return api.run_stage(spec_.name, ctx);
+  }
 
-StageEntry Built(const char* name,
-                 std::vector<std::string> inputs,
-                 Factory factory) {
-  return {name, std::move(inputs), false, "", std::move(factory)};
-}
-
-StageEntry Planned(const char* name,
-                   std::vector<std::string> inputs,
-                   bool torch,
-                   const char* issue) {
-  return {name, std::move(inputs), torch, issue, nullptr};
-}
-
-// The resolved `pae` options: both torch stages of the manifold depend on them.
-Json PaeParams(const Config& c) {
-  const stages::PaeOptions o = stages::ReadPaeOptions(c.Section("pae"));
-  return {{"hidden_channels", o.hidden_channels},
-          {"latent_channels", o.latent_channels},
-          {"window_length", o.window_length},
-          {"window_seconds", o.window_seconds},
-          {"batch_size", o.batch_size},
-          {"epochs", o.epochs},
-          {"steps", o.steps},
-          {"lr", o.lr},
-          {"lr_min", o.lr_min},
-          {"weight_decay", o.weight_decay}};
-}
+ private:
+  StageSpec spec_;
+  bool torch_;
+  StageReport (*run_)(const RunContext&);  // torch-free stages only
+  Json params_;
+  bool checkpoints_;
+};
 
 }  // namespace
 
+std::unique_ptr<Stage> MakeSpecStage(const StageTableRow& row,
+                                     const Config& config) {
+  return std::make_unique<SpecStage>(row, config);
+}
+
 Registry DefaultRegistry() {
-  std::vector<StageEntry> e;
-  e.push_back(Built("ingest", {}, stages::MakeIngestStage));
-  e.push_back(Built("windows", {"ingest"}, stages::MakeWindowsStage));
-  e.push_back(Built("pae", {"ingest", "windows"}, [](const Config& c) {
-    return MakeTorchStage(
-        "pae", PaeParams(c), stages::kPaeCodeVersion, true, c);
-  }));
-  e.push_back(
-      Built("latents", {"ingest", "windows", "pae"}, [](const Config& c) {
-        return MakeTorchStage(
-            "latents", PaeParams(c), stages::kLatentsCodeVersion, false, c);
-      }));
-  e.push_back(
-      Built("clusters", {"ingest", "latents"}, clusters::MakeClustersStage));
-  e.push_back(Built("l2m", {"ingest", "latents"}, [](const Config& c) {
-    return MakeTorchStage("l2m",
-                          stages::ReadL2mOptions(c.Section("l2m")).ToJson(),
-                          stages::kL2mCodeVersion,
-                          true,
-                          c);
-  }));
-  e.push_back(Built("t2l", {"ingest", "latents"}, [](const Config& c) {
-    return MakeTorchStage("t2l",
-                          stages::ReadT2lOptions(c.Section("t2l")).ToJson(),
-                          stages::kT2lCodeVersion,
-                          true,
-                          c);
-  }));
-  e.push_back(Built(
-      "generate", {"ingest", "latents", "l2m", "t2l"}, [](const Config& c) {
-        return MakeTorchStage(
-            "generate",
-            generate::ReadGenerateOptions(c.Section("generate")).ToJson(),
-            generate::kGenerateCodeVersion,
-            false,
-            c);
-      }));
-  e.push_back(Built("ik", {"generate"}, generate::MakeIkStage));
-  e.push_back(Built("evaluator", {"ingest"}, [](const Config& c) {
-    const eval_torch::EvaluatorOptions o =
-        eval_torch::ReadEvaluatorOptions(c.Section("evaluator"));
-    return MakeTorchStage("evaluator",
-                          o.ToJson(),
-                          eval_torch::kEvaluatorCodeVersion,
-                          o.weights.empty(),
-                          c);
-  }));
-  e.push_back(Built(
-      "evaluate",
-      {"ingest", "windows", "latents", "clusters", "l2m", "ik", "evaluator"},
-      [](const Config& c) {
-        return MakeTorchStage(
-            "evaluate",
-            evaluate::ReadEvaluateOptions(c.Section("evaluate")).ToJson(),
-            evaluate::kEvaluateCodeVersion,
-            false,
-            c);
-      }));
-  e.push_back(Built("report",
-                    {"clusters", "evaluator", "evaluate"},
-                    report::MakeReportStage));
-  return Registry(std::move(e));
+  std::vector<StageEntry> entries;
+  for (const StageTableRow& row : StageTable()) {
+    const StageSpec& spec = row.spec;
+    CHECK(spec.params != nullptr) << spec.name << ": StageSpec has no params";
+    CHECK(spec.memory != nullptr)
+        << spec.name << ": StageSpec has no memory estimate";
+    CHECK(row.torch || row.run != nullptr) << spec.name << ": no Run()";
+    entries.push_back(
+        {spec.name, spec.inputs, row.torch, [row](const Config& config) {
+           return MakeSpecStage(row, config);
+         }});
+  }
+  return Registry(std::move(entries));
 }
 
 }  // namespace comand

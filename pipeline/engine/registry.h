@@ -1,9 +1,9 @@
 #pragma once
 // The stage graph of architecture.md §1 as a plain table (style.md §5: no
 // static self-registration). Each entry names its inputs and a factory that
-// builds the stage from the config, validating its section. Stages that
-// this build does not contain yet have no factory: `comand run` reports them
-// and `comand status` shows them as missing.
+// builds the stage from the config, validating its section. The COMAND graph
+// comes from the generated stage table (stage_table.h); tests build
+// registries of their own stages.
 
 #include <functional>
 #include <memory>
@@ -11,21 +11,23 @@
 #include <vector>
 
 #include "pipeline/engine/stage.h"
+#include "pipeline/engine/stage_table.h"
 
 namespace comand {
 
 struct StageEntry {
   std::string name;                 // "ingest", "windows", ...
   std::vector<std::string> inputs;  // upstream stages whose outputs it reads
-  bool torch = false;               // built by the on-demand torch plugin
-  std::string planned;              // where a missing stage is being built
-  // Builds the stage from its config section; null when not built yet.
+  bool torch = false;               // its body runs in the torch plugin
+  // Builds the stage from its config section (throws InputError on a bad
+  // section).
   std::function<std::unique_ptr<Stage>(const Config&)> factory;
 };
 
 class Registry {
  public:
-  // Entries must be in a topological order (inputs before users).
+  // Entries must be in a topological order (inputs before users), each with
+  // a factory.
   explicit Registry(std::vector<StageEntry> entries);
   const std::vector<StageEntry>& entries() const { return entries_; }
   // nullptr when unknown.
@@ -40,8 +42,17 @@ class Registry {
   std::vector<StageEntry> entries_;
 };
 
+// The stage of `row` bound to `config`: parameters resolved (and the
+// section checked) now, code version StageCodeVersion(name); a torch
+// stage runs through the plugin and its parameters include the resolved
+// `threads` and `device` (libtorch results depend on both).
+std::unique_ptr<Stage> MakeSpecStage(const StageTableRow& row,
+                                     const Config& config);
+
 // The COMAND graph: ingest → windows → pae → latents → clusters, l2m, t2l →
-// generate → ik → evaluator → evaluate → report.
+// generate → ik → evaluator → evaluate → report, from StageTable(). Aborts
+// (a build error caught at start-up) when a row lacks its params or memory
+// function, or names a folder other than its own.
 Registry DefaultRegistry();
 
 }  // namespace comand

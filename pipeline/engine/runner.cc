@@ -209,12 +209,9 @@ Runner::Runner(const Registry& registry,
   // Validate every section up front: a typo fails before anything runs.
   std::vector<std::string> sections;
   for (const auto& e : registry_.entries()) {
-    if (e.factory) {
-      sections.push_back(e.name);
-      stages_.push_back(e.factory(config_));
-    } else {
-      stages_.push_back(nullptr);
-    }
+    CHECK(e.factory) << "stage " << e.name << " has no factory";
+    sections.push_back(e.name);
+    stages_.push_back(e.factory(config_));
   }
   config_.RejectUnknownSections(sections);
   for (const auto& f : options_.force) {
@@ -278,15 +275,8 @@ StageStatus Runner::Check(const StageEntry& entry,
 std::vector<StageStatus> Runner::Status() const {
   std::vector<StageStatus> out;
   const auto& entries = registry_.entries();
-  for (size_t i = 0; i < entries.size(); ++i) {
-    if (!stages_[i]) {
-      out.push_back({entries[i].name,
-                     StageState::kMissing,
-                     "not built yet: " + entries[i].planned});
-      continue;
-    }
+  for (size_t i = 0; i < entries.size(); ++i)
     out.push_back(Check(entries[i], *stages_[i], out));
-  }
   return out;
 }
 
@@ -305,9 +295,7 @@ RunContext Runner::Context(const StageEntry& entry) const {
 int64_t Runner::CheckMemoryEstimate(const StageEntry& entry,
                                     const Stage& stage,
                                     const RunContext& ctx) const {
-  int64_t estimate = stage.EstimateMemoryBytes(ctx);
-  if (estimate <= 0) estimate = EstimateTorchStageBytes(entry.name, ctx);
-  estimate = std::max<int64_t>(estimate, 0);
+  const int64_t estimate = std::max<int64_t>(stage.EstimateMemoryBytes(ctx), 0);
   const int64_t limit_mb = config_.global().memory_limit_mb;
   // An unknown estimate (0) is not refused: the peak is checked after.
   if (limit_mb <= 0 || estimate == 0) return estimate;
@@ -412,20 +400,9 @@ RunSummary Runner::Run() {
       options_.force.end();
   RunSummary summary;
   std::vector<StageStatus> statuses;
-  std::set<std::string>
-      unavailable;  // not built, or depends on one that is not
   for (size_t i = 0; i < entries.size(); ++i) {
     const StageEntry& e = entries[i];
     if (!selected.count(e.name)) continue;
-    bool blocked = !stages_[i];
-    for (const auto& in : e.inputs)
-      blocked = blocked || unavailable.count(in) > 0;
-    if (blocked) {
-      unavailable.insert(e.name);
-      summary.not_built.push_back(e.name);
-      statuses.push_back({e.name, StageState::kMissing, "not built"});
-      continue;
-    }
     const bool forced = force_all || std::find(options_.force.begin(),
                                                options_.force.end(),
                                                e.name) != options_.force.end();

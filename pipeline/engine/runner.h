@@ -41,13 +41,12 @@ enum class StageState { kDone, kStale, kMissing };
 struct StageStatus {
   std::string name;
   StageState state = StageState::kMissing;
-  std::string
-      reason;  // why stale; for missing stages: "not built yet (...)" when so
+  std::string reason;  // why stale
 };
 
 // Summary of one `comand run`.
 struct RunSummary {
-  std::vector<std::string> ran, reused, not_built;
+  std::vector<std::string> ran, reused;
 };
 
 class Runner {
@@ -83,13 +82,11 @@ class Runner {
   const Registry& registry_;
   const Config& config_;
   RunOptions options_;
-  std::vector<std::unique_ptr<Stage>>
-      stages_;  // parallel to registry entries; null: not built
+  std::vector<std::unique_ptr<Stage>> stages_;  // parallel to registry entries
 };
 
 // "ingest done", "windows stale: parameters changed", "pae missing" (the
-// exact line format of architecture.md §4; a missing stage's reason, such as
-// "not built yet", is reported separately).
+// exact line format of architecture.md §4).
 std::string FormatStatus(const StageStatus& status);
 
 // Content hash of a completed stage folder (SHA-256 of its outputs map), or

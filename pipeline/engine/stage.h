@@ -50,6 +50,44 @@ struct StageReport {
   Json timing = Json::object();
 };
 
+// The one declaration of a stage (style.md §2). Each stage folder
+// stages/NAME/ has a torch-free header NAME_stage.h declaring, in namespace
+// comand::stage::NAME,
+//   StageSpec Spec();                          // this declaration
+//   StageReport Run(const RunContext& context);  // the stage body
+// where a torch stage defines Run() in its torch/ target, which only the
+// plugin links. The stage table (pipeline/engine/stage_table.h) is generated
+// from the one list of stage folders in stages/CMakeLists.txt; the registry,
+// the plugin dispatch and the memory check all read these declarations.
+struct StageSpec {
+  const char* name = "";            // folder, config section and log tag
+  std::vector<std::string> inputs;  // upstream stages whose outputs it reads
+  // The resolved options (defaults included) that determine the outputs,
+  // read from and checked against the stage's config section (throws
+  // InputError naming the file and key); their canonical JSON is the
+  // stage's parameter hash. Required.
+  Json (*params)(const Config& config) = nullptr;
+  // Resident memory (bytes) the stage adds at its peak, estimated from its
+  // inputs in `context` before it runs (formulas in
+  // pipeline/engine/memory_estimate.h). The engine adds libtorch's own
+  // footprint for a torch stage. Required: a stage without one is refused at
+  // start-up (Registry).
+  int64_t (*memory)(const RunContext& context) = nullptr;
+  // Whether the stage keeps training checkpoints under `config`
+  // (RunContext::checkpoints); null: never.
+  bool (*checkpoints)(const Config& config) = nullptr;
+};
+
+// Defines stage::NAME::Run() (declared in stages/NAME/NAME_stage.h) as a
+// call of `body`, a function StageReport(const RunContext&): the entry of a
+// torch stage, in its torch/ target, whose body lives in another namespace.
+#define COMAND_STAGE_RUN(NAME, body)                                   \
+  namespace comand::stage::NAME {                                      \
+  StageReport Run(const RunContext& context) { return body(context); } \
+  }
+
+// What the runner runs: a stage bound to one config (built by the registry
+// from a StageSpec, or by tests directly).
 class Stage {
  public:
   virtual ~Stage() = default;
@@ -58,15 +96,16 @@ class Stage {
   // The resolved options (defaults included) that determine the outputs;
   // their canonical JSON is the stage's parameter hash.
   virtual Json Params() const = 0;
-  // Bump when the stage's algorithm changes: a changed version makes the
-  // stage stale.
+  // A digest of the sources the stage is built from (generated at build
+  // time, pipeline/engine/stage_table.h): a changed version makes the stage
+  // stale.
   virtual std::string CodeVersion() const = 0;
   // Whether the stage keeps training checkpoints (RunContext::checkpoints).
   virtual bool UsesCheckpoints() const { return false; }
   // Resident memory (bytes) the stage needs at its peak, estimated from its
-  // inputs in `context` before it runs (formulas in
-  // pipeline/engine/memory_estimate.h); 0: unknown. The runner refuses to start
-  // a stage whose estimate exceeds the config's `memory_limit_mb`.
+  // inputs in `context` before it runs; 0: unknown (test stages only). The
+  // runner refuses to start a stage whose estimate exceeds the config's
+  // `memory_limit_mb`.
   virtual int64_t EstimateMemoryBytes(const RunContext& context) const {
     (void)context;
     return 0;

@@ -6,6 +6,7 @@
 #include <mutex>
 #include <string>
 
+#include "torch_plugin_abi.h"  // generated: COMAND_TORCH_PLUGIN_ABI
 #include <dlfcn.h>
 #include <unistd.h>
 
@@ -47,10 +48,10 @@ const TorchPluginApi& LoadTorchPlugin() {
       return;
     }
     const TorchPluginApi* table = entry();
-    if (table->abi_version != kTorchPluginAbiVersion) {
-      error = path.string() + ": plugin ABI " +
-              std::to_string(table->abi_version) + ", binary expects " +
-              std::to_string(kTorchPluginAbiVersion) + " (stale build?)";
+    if (std::string(table->abi_stamp) != COMAND_TORCH_PLUGIN_ABI) {
+      error = path.string() + ": plugin ABI stamp " + table->abi_stamp +
+              ", binary expects " + COMAND_TORCH_PLUGIN_ABI +
+              " (a stale build: rebuild both)";
       return;
     }
     api = table;

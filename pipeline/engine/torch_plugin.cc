@@ -1,27 +1,27 @@
 // The exported table of the torch plugin (pipeline/engine/torch_plugin_api.h).
 
+#include "torch_plugin_abi.h"  // generated: COMAND_TORCH_PLUGIN_ABI
 #include <ATen/Parallel.h>
 #include <torch/cuda.h>
 #include <torch/version.h>
 
 #include "eval/torch/evaluator_model.h"
 #include "pipeline/core/error.h"
+#include "pipeline/core/logging.h"
+#include "pipeline/engine/stage_table.h"
 #include "pipeline/engine/torch_plugin_api.h"
-#include "stages/evaluate/torch/evaluate_stage.h"
-#include "stages/evaluator/torch/evaluator_stage.h"
-#include "stages/generate/torch/generate_stage.h"
 #include "stages/generate/torch/synthesis.h"
-#include "stages/l2m/torch/l2m_stage.h"
 #include "stages/nn/torch_runtime.h"
-#include "stages/pae/torch/pae_stage.h"
-#include "stages/t2l/torch/t2l_stage.h"
 
 namespace comand {
 namespace {
 
 const char* LibtorchVersion() { return TORCH_VERSION; }
 
-std::string Configure(int threads, const std::string& device) {
+std::string Configure(int threads,
+                      const std::string& device,
+                      Verbosity verbosity) {
+  SetVerbosity(verbosity);
   try {
     torch_stages::SetTorchThreads(threads);
     torch_stages::ParseDevice("config", device);
@@ -36,13 +36,9 @@ bool CudaAvailable() { return torch::cuda::is_available(); }
 
 StageReport RunStage(const std::string& name, const RunContext& context) {
   try {
-    if (name == "pae") return torch_stages::RunPaeStage(context);
-    if (name == "latents") return torch_stages::RunLatentsStage(context);
-    if (name == "l2m") return torch_stages::RunL2mStage(context);
-    if (name == "t2l") return torch_stages::RunT2lStage(context);
-    if (name == "generate") return torch_stages::RunGenerateStage(context);
-    if (name == "evaluator") return eval_torch::RunEvaluatorStage(context);
-    if (name == "evaluate") return eval_torch::RunEvaluateStage(context);
+    for (const TorchStageEntry& entry : TorchStageEntries()) {
+      if (name == entry.name) return entry.run(context);
+    }
   } catch (const c10::Error& e) {
     // A libtorch error inside a stage: report it as an input problem of the
     // stage (shapes and files come from the run), without the C++ backtrace.
@@ -86,7 +82,7 @@ RowMatrixXf Synthesize(const SynthesisRequest& request) {
   }
 }
 
-const TorchPluginApi kApi = {kTorchPluginAbiVersion,
+const TorchPluginApi kApi = {COMAND_TORCH_PLUGIN_ABI,
                              &LibtorchVersion,
                              &Configure,
                              &NumThreads,

@@ -12,11 +12,10 @@
 #include <string>
 
 #include "pipeline/core/eigen_types.h"
+#include "pipeline/core/logging.h"
 #include "pipeline/engine/stage.h"
 
 namespace comand {
-
-constexpr int kTorchPluginAbiVersion = 4;
 
 // The inputs of `comand embed` (architecture.md §2): .npy paths; the four
 // text paths are all empty or all set.
@@ -42,20 +41,29 @@ struct SynthesisRequest {
 };
 
 struct TorchPluginApi {
-  int abi_version;  // kTorchPluginAbiVersion of the plugin's build
+  // The plugin's build stamp, COMAND_TORCH_PLUGIN_ABI (generated
+  // torch_plugin_abi.h: a digest of the headers whose types cross this
+  // boundary); the loader refuses a plugin whose stamp is not its own.
+  const char* abi_stamp;
   // libtorch's version string, e.g. "1.13.1".
   const char* (*libtorch_version)();
   // Sets libtorch's intra-op threads (0 = all cores: Debian's libtorch starts
-  // with one) and checks that `device` ("cpu" or "cuda[:N]") is usable.
-  // Returns an empty string on success, else the problem.
-  std::string (*configure)(int threads, const std::string& device);
+  // with one), the plugin's log verbosity (its copy of comand_core has its
+  // own: `comand -q` must silence the torch stages too) and checks that
+  // `device` ("cpu" or "cuda[:N]") is usable. Returns an empty string on
+  // success, else the problem.
+  std::string (*configure)(int threads,
+                           const std::string& device,
+                           Verbosity verbosity);
   // libtorch's current intra-op thread count.
   int (*num_threads)();
   // Whether CUDA is usable in this libtorch build.
   bool (*cuda_available)();
   // Runs the torch stage `name` ("pae", "latents", ...) in `context`, after
-  // configure(); its options come from context.config. Throws InputError,
-  // or NotAvailableError for a name the plugin does not have.
+  // configure(), through the generated TorchStageEntries()
+  // (pipeline/engine/stage_table.h); its options come from context.config.
+  // Throws InputError, or NotAvailableError for a name the plugin does not
+  // have.
   StageReport (*run_stage)(const std::string& name, const RunContext& context);
   // `comand embed`: runs the evaluator of request.weights on the .npy
   // inputs and writes the embeddings (eval/torch/evaluator_model.h). Throws

@@ -3,6 +3,7 @@
 comand_add_library(NAME comand_stage_clusters
   SRCS
     cluster_naming.cc
+    clusters_options.cc
     clusters_stage.cc
   PUBLIC_DEPS
     comand_stage_ingest

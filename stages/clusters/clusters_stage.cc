@@ -18,6 +18,7 @@
 #include "pipeline/core/npy_io.h"
 #include "pipeline/engine/memory_estimate.h"
 #include "stages/clusters/cluster_naming.h"
+#include "stages/clusters/clusters_options.h"
 #include "stages/ingest/motion_store.h"
 #include "stages/kmeans/kmeans.h"
 #include "stages/kmeans/label_metrics.h"
@@ -214,31 +215,19 @@ void WriteSamples(const RunContext& ctx,
   report->outputs.push_back("samples/index.json");
 }
 
-class ClustersStage : public Stage {
+// One run of the stage under its options.
+class ClustersRun {
  public:
-  explicit ClustersStage(const Config& config)
+  explicit ClustersRun(const Config& config)
       : options_(ReadClustersOptions(config.Section("clusters"))),
         seed_(config.global().seed),
         threads_(config.global().threads),
         window_length_(static_cast<int>(
             stages::ReadPaeOptions(config.Section("pae")).window_length)) {}
-  const char* Name() const override { return "clusters"; }
-  std::string CodeVersion() const override { return "2"; }
-  Json Params() const override {
-    return {{"k", options_.kmeans.k},
-            {"n_init", options_.kmeans.n_init},
-            {"max_iter", options_.kmeans.max_iter},
-            {"tol", options_.kmeans.tol},
-            {"features", options_.features},
-            {"subset", options_.subset},
-            {"ablation", options_.ablation},
-            {"perplexity", options_.perplexity},
-            {"tsne_iterations", options_.tsne_iterations}};
-  }
-  StageReport Run(const RunContext& ctx) override;
+  StageReport Run(const RunContext& ctx);
   // k-means, the ablation's raw windows and t-SNE over every latent window
   // (memory::ClustersBytes + memory::TsneBytes; the subset only shrinks it).
-  int64_t EstimateMemoryBytes(const RunContext& ctx) const override {
+  int64_t EstimateMemoryBytes(const RunContext& ctx) const {
     const std::string latents =
         (ctx.InputDir("latents") / "latents.h5").string();
     const std::vector<int64_t> shape = memory::DatasetShape(latents, "/afb");
@@ -270,7 +259,7 @@ class ClustersStage : public Stage {
   int window_length_;
 };
 
-StageReport ClustersStage::Run(const RunContext& ctx) {
+StageReport ClustersRun::Run(const RunContext& ctx) {
   const stages::MotionStore store =
       stages::ReadMotionStore((ctx.InputDir("ingest") / "motions.h5").string());
   const std::string latents_path =
@@ -436,38 +425,29 @@ StageReport ClustersStage::Run(const RunContext& ctx) {
 
 }  // namespace
 
-void ClustersOptions::Check(const ConfigNode& n) const {
-  kmeans.Check(n);
-  CheckOneOf(
-      n, "features", features, {"afb", "afb_phase", "pca_raw", "mean_std"});
-  CheckOneOf(n, "subset", subset, {"auto", "all", "paper_2to4s"});
-  CheckGt(n, "perplexity", perplexity, 1);
-  CheckGt(n, "tsne_iterations", tsne_iterations, 0);
-}
-
-ClustersOptions ReadClustersOptions(const ConfigNode& n) {
-  ClustersOptions o;
-  o.kmeans = ReadKMeansOptions(n);  // k, n_init, max_iter, tol
-  n.Read("features", &o.features);
-  n.Read("subset", &o.subset);
-  n.Read("ablation", &o.ablation);
-  n.Read("perplexity", &o.perplexity);
-  n.Read("tsne_iterations", &o.tsne_iterations);
-  n.RejectUnknownKeys({"k",
-                       "n_init",
-                       "max_iter",
-                       "tol",
-                       "features",
-                       "subset",
-                       "ablation",
-                       "perplexity",
-                       "tsne_iterations"});
-  o.Check(n);
-  return o;
-}
-
-std::unique_ptr<Stage> MakeClustersStage(const Config& config) {
-  return std::make_unique<ClustersStage>(config);
-}
-
 }  // namespace comand::clusters
+
+namespace comand::stage::clusters {
+
+namespace {
+
+Json Params(const Config& c) {
+  return ::comand::clusters::ReadClustersOptions(c.Section("clusters"))
+      .ToJson();
+}
+
+int64_t Memory(const RunContext& ctx) {
+  return ::comand::clusters::ClustersRun(*ctx.config).EstimateMemoryBytes(ctx);
+}
+
+}  // namespace
+
+StageSpec Spec() {
+  return {"clusters", {"ingest", "latents"}, Params, Memory, nullptr};
+}
+
+StageReport Run(const RunContext& ctx) {
+  return ::comand::clusters::ClustersRun(*ctx.config).Run(ctx);
+}
+
+}  // namespace comand::stage::clusters

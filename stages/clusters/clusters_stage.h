@@ -1,4 +1,5 @@
 #pragma once
+// clang-format off
 // The `clusters` stage (architecture.md §1, §4; models.md §6): k-means on
 // the latents of the windows that `clusters.subset` selects, cluster names
 // from the captions, quality against labels, an ablation over feature
@@ -16,30 +17,14 @@
 //                 tools/render_motion.py) and cluster_<id>_<k>.bvh on the
 //                 target skeleton (opens in Blender), listed in
 //                 samples/index.json
-
-#include <memory>
-#include <string>
+// clang-format on
 
 #include "pipeline/engine/stage.h"
-#include "stages/kmeans/kmeans.h"
 
-namespace comand::clusters {
+namespace comand::stage::clusters {
 
-struct ClustersOptions {
-  KMeansOptions kmeans;  // clusters.k, n_init, max_iter, tol (seed and threads
-                         // from the run)
-  std::string features =
-      "afb";  // afb | afb_phase | pca_raw | mean_std: what is clustered
-  std::string subset =
-      "auto";  // auto | all | paper_2to4s (motions of 2-4 s; auto = by source)
-  bool ablation = true;        // also score the other feature choices
-  double perplexity = 30;      // t-SNE perplexity
-  int tsne_iterations = 1000;  // t-SNE gradient steps
-  // Throws InputError naming the config line and `clusters.<key>`.
-  void Check(const ConfigNode& node) const;
-};
-ClustersOptions ReadClustersOptions(const ConfigNode& node);
+// Inputs: ingest, latents. Options: stages/clusters/clusters_options.h.
+StageSpec Spec();
+StageReport Run(const RunContext& context);
 
-std::unique_ptr<Stage> MakeClustersStage(const Config& config);
-
-}  // namespace comand::clusters
+}  // namespace comand::stage::clusters

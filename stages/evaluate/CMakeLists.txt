@@ -3,6 +3,7 @@
 comand_add_library(NAME comand_stage_evaluate
   SRCS
     evaluate_options.cc
+    evaluate_stage.cc
     multiaction_table.cc
     table3.cc
     test_items.cc

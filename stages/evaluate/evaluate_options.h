@@ -52,7 +52,4 @@ struct EvaluateOptions {
 // Reads and checks the section; unknown keys are errors naming the line.
 EvaluateOptions ReadEvaluateOptions(const ConfigNode& node);
 
-// Bump when the evaluate stage's numbers change for the same inputs.
-constexpr const char* kEvaluateCodeVersion = "2";
-
 }  // namespace comand::evaluate

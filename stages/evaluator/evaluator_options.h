@@ -91,7 +91,4 @@ inline EvaluatorOptions ReadEvaluatorOptions(const ConfigNode& n) {
   return o;
 }
 
-// Bump when the evaluator training or the weights file changes.
-constexpr const char* kEvaluatorCodeVersion = "1";
-
 }  // namespace comand::eval_torch

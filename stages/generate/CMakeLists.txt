@@ -3,6 +3,7 @@
 comand_add_library(NAME comand_stage_generate
   SRCS
     generate_options.cc
+    generate_stage.cc
     generation_cache.cc
   PUBLIC_DEPS
     comand_core

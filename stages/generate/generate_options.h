@@ -1,4 +1,5 @@
 #pragma once
+// clang-format off
 // Options of the `generate` stage (config section `generate`, models.md §5,
 // evaluation.md §11.1–11.2). Torch-free so the binary validates configs
 // without the plugin.
@@ -7,6 +8,7 @@
 //   multimodality   whether to make the stochastic-matching draws
 //   mm_num_samples  test items of the multimodality set (min with n_items)
 //   mm_num_repeats  stochastic draws per item (30)
+// clang-format on
 
 #include <cstdint>
 
@@ -34,7 +36,5 @@ struct GenerateOptions {
 };
 
 GenerateOptions ReadGenerateOptions(const ConfigNode& node);
-
-constexpr const char* kGenerateCodeVersion = "1";
 
 }  // namespace comand::generate

@@ -1,4 +1,5 @@
 #pragma once
+// clang-format off
 // The generation cache (architecture.md §1, §4; evaluation.md §11.1): the
 // motions the `generate` stage makes for every key the evaluation protocol
 // can draw, and the 263-d features the `ik` stage adds to them. One HDF5
@@ -18,6 +19,7 @@
 // replaced by its nearest training latent) and `comand_matched_mm` (the
 // stochastic matching draws r = 0..29 of the multimodality set). Identical
 // captions of different items share entries.
+// clang-format on
 
 #include <cstdint>
 #include <map>

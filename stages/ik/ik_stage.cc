@@ -8,41 +8,14 @@
 #include "ik/solver.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/logging.h"
+#include "pipeline/engine/memory_estimate.h"
 #include "stages/generate/generation_cache.h"
 
 namespace comand::generate {
 namespace {
 
-class IkStage : public Stage {
- public:
-  explicit IkStage(const Config& config)
-      : options_(ik::ReadIkOptions(config.Section("ik"))),
-        threads_(config.global().threads) {}
-  const char* Name() const override { return "ik"; }
-  std::string CodeVersion() const override { return "1"; }
-  Json Params() const override {
-    return {{"method", options_.method},
-            {"position_weight", options_.position_weight},
-            {"rotation_smoothness_weight", options_.rotation_smoothness_weight},
-            {"root_smoothness_weight", options_.root_smoothness_weight},
-            {"twist_weight", options_.twist_weight},
-            {"loss", options_.loss},
-            {"loss_scale", options_.loss_scale},
-            {"max_iterations", options_.max_iterations},
-            {"function_tolerance", options_.function_tolerance},
-            {"gradient_tolerance", options_.gradient_tolerance},
-            {"parameter_tolerance", options_.parameter_tolerance},
-            {"linear_solver", options_.linear_solver},
-            {"foot_threshold", options_.foot_threshold}};
-  }
-  StageReport Run(const RunContext& ctx) override;
-
- private:
-  ik::IkOptions options_;
-  int threads_;
-};
-
-StageReport IkStage::Run(const RunContext& ctx) {
+StageReport RunIk(const RunContext& ctx) {
+  const ik::IkOptions options = ik::ReadIkOptions(ctx.config->Section("ik"));
   const std::string in = (ctx.InputDir("generate") / "cache.h5").string();
   const GenerationCache joints = ReadGenerationCache(in);
   if (joints.width != 66)
@@ -61,7 +34,7 @@ StageReport IkStage::Run(const RunContext& ctx) {
     }
     Progress progress("ik " + name, static_cast<int64_t>(motions.size()));
     const std::vector<ik::IkFit> fits =
-        ik::FitMotions(motions, options_, ctx.num_threads, sources);
+        ik::FitMotions(motions, options, ctx.num_threads, sources);
     progress.Update(static_cast<int64_t>(fits.size()));
     progress.Finish();
     CacheVariant features;
@@ -91,9 +64,25 @@ StageReport IkStage::Run(const RunContext& ctx) {
 }
 
 }  // namespace
+}  // namespace comand::generate
 
-std::unique_ptr<Stage> MakeIkStage(const Config& config) {
-  return std::make_unique<IkStage>(config);
+namespace comand::stage::ik {
+
+namespace {
+
+Json Params(const Config& c) {
+  return ::comand::ik::ReadIkOptions(c.Section("ik")).ToJson();
 }
 
-}  // namespace comand::generate
+int64_t Memory(const RunContext& ctx) {
+  return memory::IkBytes(
+      memory::FileBytes((ctx.InputDir("generate") / "cache.h5").string()));
+}
+
+}  // namespace
+
+StageSpec Spec() { return {"ik", {"generate"}, Params, Memory, nullptr}; }
+
+StageReport Run(const RunContext& ctx) { return generate::RunIk(ctx); }
+
+}  // namespace comand::stage::ik

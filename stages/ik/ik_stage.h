@@ -11,12 +11,12 @@
 // Motions are fitted in parallel (OpenMP over motions, one Ceres thread
 // each); results do not depend on the thread count.
 
-#include <memory>
-
 #include "pipeline/engine/stage.h"
 
-namespace comand::generate {
+namespace comand::stage::ik {
 
-std::unique_ptr<Stage> MakeIkStage(const Config& config);
+// Inputs: generate. Options: the `ik` section (ik/ik_options.h).
+StageSpec Spec();
+StageReport Run(const RunContext& context);
 
-}  // namespace comand::generate
+}  // namespace comand::stage::ik

@@ -89,4 +89,27 @@ IngestOptions ReadIngestOptions(const ConfigNode& n) {
   return o;
 }
 
+Json IngestOptions::ToJson() const {
+  return {{"source", source},
+          {"root", source == "synthetic" ? "" : root},
+          {"mirror", mirror},
+          {"min_frames", min_frames},
+          {"max_frames", max_frames},
+          {"split_long", split_long},
+          {"max_motions", max_motions},
+          {"max_skipped_fraction", max_skipped_fraction},
+          {"foot_threshold", foot_threshold},
+          {"split_fractions", split_fractions},
+          {"bvh",
+           {{"mapping", bvh.mapping},
+            {"mapping_spec", bvh.mapping_spec},
+            {"scale", bvh.scale}}},
+          {"synthetic",
+           {{"num_motions", synthetic.num_motions},
+            {"min_seconds", synthetic.min_seconds},
+            {"max_seconds", synthetic.max_seconds},
+            {"actions", synthetic.actions},
+            {"random_placement", synthetic.random_placement}}}};
+}
+
 }  // namespace comand::stages

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "pipeline/core/config.h"
+#include "pipeline/core/json_io.h"
 #include "pipeline/core/mocap/bvh_import.h"
 #include "pipeline/core/synth/synth.h"
 
@@ -32,6 +33,9 @@ struct IngestOptions {
 
   // Throws InputError naming the config line and key of the first bad field.
   void Check(const ConfigNode& node) const;
+  // The resolved options that determine the store (the stage's params):
+  // `root` is "" for the synthetic source, which does not read it.
+  Json ToJson() const;
 };
 
 // Reads the `ingest` section (absent keys keep their defaults) and checks it.

@@ -19,29 +19,6 @@ namespace comand::stages {
 namespace {
 namespace fs = std::filesystem;
 
-Json OptionsJson(const IngestOptions& o) {
-  return {{"source", o.source},
-          {"root", o.source == "synthetic" ? "" : o.root},
-          {"mirror", o.mirror},
-          {"min_frames", o.min_frames},
-          {"max_frames", o.max_frames},
-          {"split_long", o.split_long},
-          {"max_motions", o.max_motions},
-          {"max_skipped_fraction", o.max_skipped_fraction},
-          {"foot_threshold", o.foot_threshold},
-          {"split_fractions", o.split_fractions},
-          {"bvh",
-           {{"mapping", o.bvh.mapping},
-            {"mapping_spec", o.bvh.mapping_spec},
-            {"scale", o.bvh.scale}}},
-          {"synthetic",
-           {{"num_motions", o.synthetic.num_motions},
-            {"min_seconds", o.synthetic.min_seconds},
-            {"max_seconds", o.synthetic.max_seconds},
-            {"actions", o.synthetic.actions},
-            {"random_placement", o.synthetic.random_placement}}}};
-}
-
 // Names -> indices in sorted order ("" = -1).
 std::vector<std::string> LabelTable(const std::vector<LoadedMotion>& motions,
                                     std::string LoadedMotion::*field) {
@@ -59,19 +36,15 @@ int32_t IndexOf(const std::vector<std::string>& table,
       std::lower_bound(table.begin(), table.end(), name) - table.begin());
 }
 
-class IngestStage : public Stage {
+// One run of the stage under its options.
+class IngestRun {
  public:
-  explicit IngestStage(const Config& config)
-      : options_(ReadIngestOptions(config.Section("ingest"))),
-        seed_(config.global().seed) {}
-
-  const char* Name() const override { return "ingest"; }
-  std::string CodeVersion() const override { return "1"; }
-  Json Params() const override { return OptionsJson(options_); }
+  IngestRun(IngestOptions options, uint64_t seed)
+      : options_(std::move(options)), seed_(seed) {}
 
   // From the input files' total size (memory::IngestFileBytes), or from the
   // longest clips the generator can make (memory::IngestSyntheticBytes).
-  int64_t EstimateMemoryBytes(const RunContext&) const override {
+  int64_t EstimateMemoryBytes() const {
     if (options_.source == "synthetic") {
       const int64_t frames_per_clip = static_cast<int64_t>(
           options_.synthetic.max_seconds * memory::kFramesPerSecond + 1);
@@ -99,7 +72,7 @@ class IngestStage : public Stage {
     return bytes;
   }
 
-  StageReport Run(const RunContext& ctx) override {
+  StageReport Run(const RunContext& ctx) {
     std::unique_ptr<IngestSource> source = MakeSource();
     const int64_t n = source->NumItems();
     std::vector<std::optional<LoadedItem>> items(n);
@@ -269,10 +242,29 @@ class IngestStage : public Stage {
   uint64_t seed_ = 0;
 };
 
-}  // namespace
-
-std::unique_ptr<Stage> MakeIngestStage(const Config& config) {
-  return std::make_unique<IngestStage>(config);
+IngestOptions OptionsOf(const Config& config) {
+  return ReadIngestOptions(config.Section("ingest"));
 }
 
+}  // namespace
 }  // namespace comand::stages
+
+namespace comand::stage::ingest {
+namespace {
+
+Json Params(const Config& c) { return stages::OptionsOf(c).ToJson(); }
+
+int64_t Memory(const RunContext& ctx) {
+  return stages::IngestRun(stages::OptionsOf(*ctx.config), ctx.seed)
+      .EstimateMemoryBytes();
+}
+
+}  // namespace
+
+StageSpec Spec() { return {"ingest", {}, Params, Memory, nullptr}; }
+
+StageReport Run(const RunContext& ctx) {
+  return stages::IngestRun(stages::OptionsOf(*ctx.config), ctx.seed).Run(ctx);
+}
+
+}  // namespace comand::stage::ingest

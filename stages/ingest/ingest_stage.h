@@ -9,12 +9,12 @@
 // reason in stage.json's summary; the stage fails when more than
 // ingest.max_skipped_fraction of the items are skipped.
 
-#include <memory>
-
 #include "pipeline/engine/stage.h"
 
-namespace comand::stages {
+namespace comand::stage::ingest {
 
-std::unique_ptr<Stage> MakeIngestStage(const Config& config);
+// No inputs; options: the `ingest` section (stages/ingest/ingest_options.h).
+StageSpec Spec();
+StageReport Run(const RunContext& context);
 
-}  // namespace comand::stages
+}  // namespace comand::stage::ingest

@@ -1,4 +1,5 @@
 #pragma once
+// clang-format off
 // The motion store: the ingest stage's output and every later stage's
 // source of motions (architecture.md §1). One HDF5 file, `ingest/motions.h5`:
 //
@@ -40,6 +41,7 @@
 //
 // A motion's joints and features have the same number of rows T' (the
 // features of T input frames are T-1 rows; joints are recovered from them).
+// clang-format on
 
 #include <cstdint>
 #include <limits>

@@ -105,7 +105,4 @@ inline L2mOptions ReadL2mOptions(const ConfigNode& n) {
   return o;
 }
 
-// Bump when the L2M training or its outputs change.
-constexpr const char* kL2mCodeVersion = "1";
-
 }  // namespace comand::stages

@@ -1,4 +1,5 @@
 #pragma once
+// clang-format off
 // The timeline SPEC of `comand compose` (architecture.md §2, models.md §6):
 // comma-separated items ACTION@START-END, times in seconds, where ACTION is
 //   cluster:ID        a cluster id of the cluster table (0 <= ID < K)
@@ -23,6 +24,7 @@
 //   its rounded items [0, 1) and [1, 2) would not collide.
 // Errors are InputError("<source> '<spec>'", "item N '<item text>'",
 // problem), N counting items from 1; an error produces no timeline.
+// clang-format on
 
 #include <string>
 #include <vector>

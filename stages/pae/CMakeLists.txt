@@ -3,6 +3,7 @@
 comand_add_library(NAME comand_stage_pae
   SRCS
     pae_options.cc
+    pae_stage.cc
   PUBLIC_DEPS
     comand_core
 )

@@ -23,6 +23,19 @@ void PaeOptions::Check(const ConfigNode& n) const {
   CheckGe(n, "weight_decay", weight_decay, 0);
 }
 
+Json PaeOptions::ToJson() const {
+  return {{"hidden_channels", hidden_channels},
+          {"latent_channels", latent_channels},
+          {"window_length", window_length},
+          {"window_seconds", window_seconds},
+          {"batch_size", batch_size},
+          {"epochs", epochs},
+          {"steps", steps},
+          {"lr", lr},
+          {"lr_min", lr_min},
+          {"weight_decay", weight_decay}};
+}
+
 PaeOptions ReadPaeOptions(const ConfigNode& n) {
   PaeOptions o;
   n.Read("hidden_channels", &o.hidden_channels);

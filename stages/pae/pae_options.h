@@ -7,6 +7,7 @@
 #include <string>
 
 #include "pipeline/core/config.h"
+#include "pipeline/core/json_io.h"
 
 namespace comand::stages {
 
@@ -33,13 +34,13 @@ struct PaeOptions {
   // field: sizes > 0, window_length odd, lr > 0, 0 <= lr_min <= lr,
   // weight_decay >= 0, steps >= 0, epochs > 0 unless steps > 0.
   void Check(const ConfigNode& node) const;
+  // The resolved options that determine the pae and latents outputs (both
+  // stages' params; window_seconds included, input_channels not: the data
+  // defines it).
+  Json ToJson() const;
 };
 
 // Reads the `pae` section (absent keys keep their defaults) and checks it.
 PaeOptions ReadPaeOptions(const ConfigNode& node);
-
-// Bump when the PAE training or latent extraction changes.
-constexpr const char* kPaeCodeVersion = "1";
-constexpr const char* kLatentsCodeVersion = "1";
 
 }  // namespace comand::stages

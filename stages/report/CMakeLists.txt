@@ -3,6 +3,7 @@
 comand_add_library(NAME comand_stage_report
   SRCS
     gates.cc
+    report_options.cc
     report_stage.cc
   PUBLIC_DEPS
     comand_stage_evaluate

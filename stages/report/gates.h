@@ -1,4 +1,5 @@
 #pragma once
+// clang-format off
 // Metric gates for continuous evaluation: a YAML list kept in the repository
 // (configs/gates/), each entry a metric of this run with a floor or a
 // ceiling. `report` checks them after every run and fails the run, naming
@@ -13,6 +14,7 @@
 // report (evaluate → evaluate/metrics.json, evaluator →
 // evaluator/train.json, clusters → clusters/report.json, or any
 // STAGE/FILE.json given as `file:`), the rest is a JSON pointer inside it.
+// clang-format on
 
 #include <optional>
 #include <string>

@@ -10,9 +10,11 @@
 #include "pipeline/core/error.h"
 #include "pipeline/core/file_util.h"
 #include "pipeline/core/sha256.h"
+#include "pipeline/engine/memory_estimate.h"
 #include "stages/evaluate/multiaction_table.h"
 #include "stages/evaluate/table3.h"
 #include "stages/report/gates.h"
+#include "stages/report/report_options.h"
 
 namespace comand::report {
 namespace fs = std::filesystem;
@@ -61,9 +63,10 @@ Json ClustersSummary(const Json& c) {
   return s;
 }
 
-class ReportStage : public Stage {
+// One run of the stage under its options.
+class ReportRun {
  public:
-  explicit ReportStage(const Config& config)
+  explicit ReportRun(const Config& config)
       : options_(ReadReportOptions(config.Section("report"))),
         config_path_(config.path()) {
     // A missing file fails the stage when it runs, not the whole config:
@@ -73,11 +76,9 @@ class ReportStage : public Stage {
       gates_hash_ = Sha256File(options_.gates);
     }
   }
-  const char* Name() const override { return "report"; }
-  std::string CodeVersion() const override { return "2"; }
   // The gates file's content (not its path) decides the outputs.
-  Json Params() const override { return {{"gates_sha256", gates_hash_}}; }
-  StageReport Run(const RunContext& ctx) override;
+  Json Params() const { return {{"gates_sha256", gates_hash_}}; }
+  StageReport Run(const RunContext& ctx);
 
  private:
   ReportOptions options_;
@@ -86,7 +87,7 @@ class ReportStage : public Stage {
   std::string gates_hash_;
 };
 
-StageReport ReportStage::Run(const RunContext& ctx) {
+StageReport ReportRun::Run(const RunContext& ctx) {
   if (!options_.gates.empty() && gates_hash_.empty())
     throw InputError(options_.gates,
                      "report.gates",
@@ -170,15 +171,34 @@ StageReport ReportStage::Run(const RunContext& ctx) {
 
 }  // namespace
 
-ReportOptions ReadReportOptions(const ConfigNode& n) {
-  ReportOptions o;
-  n.Read("gates", &o.gates);
-  n.RejectUnknownKeys({"gates"});
-  return o;
-}
-
-std::unique_ptr<Stage> MakeReportStage(const Config& config) {
-  return std::make_unique<ReportStage>(config);
-}
-
 }  // namespace comand::report
+
+namespace comand::stage::report {
+
+namespace {
+
+Json Params(const Config& c) { return ::comand::report::ReportRun(c).Params(); }
+
+// Small JSON and Markdown files, each parsed once: a few times their size.
+int64_t Memory(const RunContext& ctx) {
+  int64_t bytes = 0;
+  for (const char* f : {"evaluate/metrics.json",
+                        "evaluate/multiaction.json",
+                        "clusters/report.json",
+                        "clusters/report.md"})
+    bytes += memory::FileBytes((ctx.work_dir / f).string());
+  return 8 * bytes;
+}
+
+}  // namespace
+
+StageSpec Spec() {
+  return {
+      "report", {"clusters", "evaluator", "evaluate"}, Params, Memory, nullptr};
+}
+
+StageReport Run(const RunContext& ctx) {
+  return ::comand::report::ReportRun(*ctx.config).Run(ctx);
+}
+
+}  // namespace comand::stage::report

@@ -1,19 +1,18 @@
 #pragma once
+// clang-format off
 // The `report` stage (architecture.md §1): the paper's tables of this run and
 // the metric gates of continuous evaluation. Reads evaluate/metrics.json,
-// evaluate/multiaction.json,
-// clusters/report.json and clusters/report.md (and, for gates, any upstream
-// stage's JSON report). Outputs in report/:
-//   table3.md    Table 3: our rows, then the published rows apart
-//   table1.md    Table 1: the cluster table and ablation (clusters/report.md)
-//   multiaction.md  the multi-action table
-//   (stages/evaluate/multiaction_table.h)
-//                of evaluate/multiaction.json, when the evaluate stage wrote
-//                one
-//   report.json  {"table3": metrics.json, "clusters": {k, n_windows, label,
-//                nmi, ari, purity, nmi_verb, ablation}, "multiaction":
-//                evaluate/multiaction.json, "gates": [{name, metric, value,
-//                min, max, passed, message}], "passed"}
+// evaluate/multiaction.json, clusters/report.json and clusters/report.md
+// (and, for gates, any upstream stage's JSON report). Outputs in report/:
+//   table3.md       Table 3: our rows, then the published rows apart
+//   table1.md       Table 1: the cluster table and ablation (clusters/report.md)
+//   multiaction.md  the multi-action table of evaluate/multiaction.json
+//                   (stages/evaluate/multiaction_table.h), when the evaluate
+//                   stage wrote one
+//   report.json     {"table3": metrics.json, "clusters": {k, n_windows, label,
+//                   nmi, ari, purity, nmi_verb, ablation}, "multiaction":
+//                   evaluate/multiaction.json, "gates": [{name, metric,
+//                   value, min, max, passed, message}], "passed"}
 // Each run also appends one JSON line to WORKDIR/history.jsonl (time,
 // config, gate values, the rows' headline metrics) so trends can be plotted;
 // the history is a log, not an output: no hash covers it.
@@ -23,19 +22,15 @@
 //                 gate fails, the stage fails with one line per failed gate
 //                 naming the metric, the gate and the value (after writing
 //                 the history line), so `comand run` exits non-zero.
-
-#include <memory>
-#include <string>
+// clang-format on
 
 #include "pipeline/engine/stage.h"
 
-namespace comand::report {
+namespace comand::stage::report {
 
-struct ReportOptions {
-  std::string gates;  // path of the gates file, "" for none
-};
-ReportOptions ReadReportOptions(const ConfigNode& node);
+// Inputs: clusters, evaluator, evaluate. Options:
+// stages/report/report_options.h.
+StageSpec Spec();
+StageReport Run(const RunContext& context);
 
-std::unique_ptr<Stage> MakeReportStage(const Config& config);
-
-}  // namespace comand::report
+}  // namespace comand::stage::report

@@ -1,8 +1,12 @@
-# The t2l stage: Text-to-Latent options (torch-free, header only) and, in
+# The t2l stage: Text-to-Latent options and declaration (torch-free) and, in
 # torch/, the network and the stage body.
-add_library(comand_stage_t2l INTERFACE)
-target_include_directories(comand_stage_t2l INTERFACE ${PROJECT_SOURCE_DIR})
-target_link_libraries(comand_stage_t2l INTERFACE comand_core)
+comand_add_library(NAME comand_stage_t2l
+  SRCS
+    t2l_stage.cc
+  PUBLIC_DEPS
+    comand_core
+    comand_text
+)
 if(COMAND_WITH_TORCH)
   comand_add_torch_library(NAME comand_stage_t2l_torch
     SRCS

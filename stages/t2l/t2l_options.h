@@ -115,7 +115,4 @@ inline T2lOptions ReadT2lOptions(const ConfigNode& n) {
   return o;
 }
 
-// Bump when the T2L training or its outputs change.
-constexpr const char* kT2lCodeVersion = "1";
-
 }  // namespace comand::stages

@@ -2,6 +2,7 @@
 comand_add_library(NAME comand_stage_windows
   SRCS
     windows.cc
+    windows_options.cc
     windows_stage.cc
   PUBLIC_DEPS
     comand_stage_ingest

@@ -1,4 +1,4 @@
-#include "stages/evaluate/torch/evaluate_stage.h"
+#include "stages/evaluate/evaluate_stage.h"
 
 #include <algorithm>
 #include <filesystem>
@@ -15,9 +15,11 @@
 #include "pipeline/core/file_util.h"
 #include "pipeline/core/logging.h"
 #include "pipeline/core/text/captions.h"
+#include "pipeline/engine/stage.h"
 #include "stages/evaluate/evaluate_options.h"
 #include "stages/evaluate/table3.h"
 #include "stages/evaluate/test_items.h"
+#include "stages/evaluate/torch/evaluate_stage.h"
 #include "stages/evaluate/torch/multiaction_eval.h"
 #include "stages/evaluator/evaluator_options.h"
 #include "stages/generate/generation_cache.h"
@@ -408,3 +410,5 @@ StageReport RunEvaluateStage(const RunContext& ctx) {
 }
 
 }  // namespace comand::eval_torch
+
+COMAND_STAGE_RUN(evaluate, ::comand::eval_torch::RunEvaluateStage)

@@ -1,4 +1,5 @@
 #pragma once
+// clang-format off
 // The `evaluate` stage (architecture.md §1, §4; evaluation.md §5, §11), run
 // inside the torch plugin: the Table 3 metrics with 20 replications.
 //
@@ -31,6 +32,7 @@
 //                 a _ci twin (1.96·std/√replications), plus per_replication
 //                 values
 //   table3.md     the table in the paper's layout (stages/evaluate/table3.h)
+// clang-format on
 
 #include "pipeline/engine/stage.h"
 

@@ -1,4 +1,4 @@
-#include "stages/evaluator/torch/evaluator_stage.h"
+#include "stages/evaluator/evaluator_stage.h"
 
 #include <filesystem>
 #include <set>
@@ -11,7 +11,9 @@
 #include "pipeline/core/json_io.h"
 #include "pipeline/core/text/captions.h"
 #include "pipeline/core/text/word_vectors.h"
+#include "pipeline/engine/stage.h"
 #include "stages/evaluator/evaluator_options.h"
+#include "stages/evaluator/torch/evaluator_stage.h"
 #include "stages/ingest/motion_store.h"
 #include "stages/nn/torch_runtime.h"
 
@@ -242,3 +244,5 @@ StageReport RunEvaluatorStage(const RunContext& ctx) {
 }
 
 }  // namespace comand::eval_torch
+
+COMAND_STAGE_RUN(evaluator, ::comand::eval_torch::RunEvaluatorStage)

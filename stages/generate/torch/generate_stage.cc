@@ -1,4 +1,4 @@
-#include "stages/generate/torch/generate_stage.h"
+#include "stages/generate/generate_stage.h"
 
 #include <algorithm>
 #include <map>
@@ -10,9 +10,11 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/logging.h"
+#include "pipeline/engine/stage.h"
 #include "stages/evaluate/test_items.h"
 #include "stages/generate/generate_options.h"
 #include "stages/generate/generation_cache.h"
+#include "stages/generate/torch/generate_stage.h"
 #include "stages/generate/torch/synthesis.h"
 #include "stages/ingest/motion_store.h"
 #include "stages/l2m/torch/l2m_model.h"
@@ -183,3 +185,5 @@ StageReport RunGenerateStage(const RunContext& ctx) {
 }
 
 }  // namespace comand::torch_stages
+
+COMAND_STAGE_RUN(generate, ::comand::torch_stages::RunGenerateStage)

@@ -1,4 +1,5 @@
 #pragma once
+// clang-format off
 // The `generate` stage (architecture.md §1, §4; models.md §4–5;
 // evaluation.md §11.1): fills the generation cache (stages/generate/
 // generation_cache.h) with the motions the evaluation protocol can draw.
@@ -21,6 +22,7 @@
 //   matcher.h5    the matching database and index settings
 //                 (stages/matching/latent_matcher.h)
 //   report.json   key counts, database size, latents per key
+// clang-format on
 
 #include "pipeline/engine/stage.h"
 

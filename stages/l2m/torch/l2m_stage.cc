@@ -1,4 +1,4 @@
-#include "stages/l2m/torch/l2m_stage.h"
+#include "stages/l2m/l2m_stage.h"
 
 #include <algorithm>
 #include <cmath>
@@ -11,7 +11,9 @@
 #include "pipeline/core/file_util.h"
 #include "pipeline/core/hdf5_io.h"
 #include "pipeline/core/json_io.h"
+#include "pipeline/engine/stage.h"
 #include "stages/l2m/torch/l2m_model.h"
+#include "stages/l2m/torch/l2m_stage.h"
 #include "stages/nn/torch_runtime.h"
 #include "stages/nn/train_loop.h"
 #include "stages/windows/windows.h"
@@ -274,3 +276,5 @@ StageReport RunL2mStage(const RunContext& ctx) {
 }
 
 }  // namespace comand::torch_stages
+
+COMAND_STAGE_RUN(l2m, ::comand::torch_stages::RunL2mStage)

@@ -1,4 +1,5 @@
 #pragma once
+// clang-format off
 // The `l2m` stage (inputs ingest, latents; models.md §3) and the data both
 // dual-encoder stages read.
 //
@@ -13,6 +14,7 @@
 //   l2m/model.json  the sizes to rebuild it (LoadL2mModel, l2m_model.h)
 //   l2m/train.json  per epoch {epoch, steps, train_loss, val_loss}, the kept
 //                   epoch, parameter and clip counts
+// clang-format on
 
 #include <cstdint>
 #include <string>

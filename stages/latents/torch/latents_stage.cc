@@ -1,5 +1,7 @@
 // The `latents` stage (declared in pae_stage.h).
 
+#include "stages/latents/latents_stage.h"
+
 #include <cmath>
 
 #include <glog/logging.h>
@@ -8,6 +10,7 @@
 #include "pipeline/core/error.h"
 #include "pipeline/core/hdf5_io.h"
 #include "pipeline/core/logging.h"
+#include "pipeline/engine/stage.h"
 #include "stages/nn/torch_runtime.h"
 #include "stages/pae/torch/pae_data.h"
 #include "stages/pae/torch/pae_model.h"
@@ -125,3 +128,5 @@ StageReport RunLatentsStage(const RunContext& ctx) {
 }
 
 }  // namespace comand::torch_stages
+
+COMAND_STAGE_RUN(latents, ::comand::torch_stages::RunLatentsStage)

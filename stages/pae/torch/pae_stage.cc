@@ -1,4 +1,4 @@
-#include "stages/pae/torch/pae_stage.h"
+#include "stages/pae/pae_stage.h"
 
 #include <cmath>
 #include <filesystem>
@@ -11,9 +11,11 @@
 #include "pipeline/core/file_util.h"
 #include "pipeline/core/json_io.h"
 #include "pipeline/core/logging.h"
+#include "pipeline/engine/stage.h"
 #include "stages/nn/torch_runtime.h"
 #include "stages/pae/torch/pae_data.h"
 #include "stages/pae/torch/pae_model.h"
+#include "stages/pae/torch/pae_stage.h"
 #include "stages/pae/torch/pae_train.h"
 
 namespace comand::torch_stages {
@@ -216,3 +218,5 @@ StageReport RunPaeStage(const RunContext& ctx) {
 }
 
 }  // namespace comand::torch_stages
+
+COMAND_STAGE_RUN(pae, ::comand::torch_stages::RunPaeStage)

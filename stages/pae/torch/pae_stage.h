@@ -1,4 +1,5 @@
 #pragma once
+// clang-format off
 // The torch stages of the manifold (run inside the plugin):
 //
 // `pae` trains the Periodic Autoencoder on the training windows
@@ -24,6 +25,7 @@
 //   off[m+1])
 // A blank latent is the raw zero vector, -afb_mean/afb_std normalised
 // (models.md §1.4).
+// clang-format on
 
 #include "pipeline/engine/stage.h"
 

@@ -1,4 +1,4 @@
-#include "stages/t2l/torch/t2l_stage.h"
+#include "stages/t2l/t2l_stage.h"
 
 #include <algorithm>
 #include <cmath>
@@ -9,10 +9,12 @@
 #include "pipeline/core/error.h"
 #include "pipeline/core/file_util.h"
 #include "pipeline/core/json_io.h"
+#include "pipeline/engine/stage.h"
 #include "stages/l2m/torch/l2m_stage.h"
 #include "stages/nn/torch_runtime.h"
 #include "stages/nn/train_loop.h"
 #include "stages/t2l/torch/t2l_model.h"
+#include "stages/t2l/torch/t2l_stage.h"
 #include "stages/windows/windows.h"
 
 namespace comand::torch_stages {
@@ -202,3 +204,5 @@ StageReport RunT2lStage(const RunContext& ctx) {
 }
 
 }  // namespace comand::torch_stages
+
+COMAND_STAGE_RUN(t2l, ::comand::torch_stages::RunT2lStage)

@@ -147,19 +147,18 @@ void SetFakeCodeVersion(const std::string& version) {
 
 Registry FakeRegistry() {
   std::vector<StageEntry> e;
-  e.push_back({"a", {}, false, "", [](const Config& c) {
+  e.push_back({"a", {}, false, [](const Config& c) {
                  return std::make_unique<StageA>(c);
                }});
-  e.push_back({"b", {"a"}, false, "", [](const Config& c) {
+  e.push_back({"b", {"a"}, false, [](const Config& c) {
                  return std::make_unique<StageB>(c);
                }});
-  e.push_back({"t", {"a"}, false, "", [](const Config& c) {
+  e.push_back({"t", {"a"}, false, [](const Config& c) {
                  return std::make_unique<StageT>(c);
                }});
-  e.push_back({"c", {"b", "t"}, false, "", [](const Config& c) {
+  e.push_back({"c", {"b", "t"}, false, [](const Config& c) {
                  return std::make_unique<StageC>(c);
                }});
-  e.push_back({"d", {"c"}, false, "issue #0 (not built)", nullptr});
   return Registry(std::move(e));
 }
 

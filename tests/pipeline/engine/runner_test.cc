@@ -53,13 +53,11 @@ using Names = std::vector<std::string>;
 TEST_F(RunnerTest, NominalRunsEverythingThenReusesIt) {
   const RunSummary first = Run();
   EXPECT_EQ(first.ran, (Names{"a", "b", "t", "c"}));
-  EXPECT_EQ(first.not_built, (Names{"d"}));
   EXPECT_EQ(Read("c/c.txt"), "A:2-x|sum=6");
   const RunSummary second = Run();
   EXPECT_TRUE(second.ran.empty());
   EXPECT_EQ(second.reused, (Names{"a", "b", "t", "c"}));
-  EXPECT_EQ(StatusLines(),
-            (Names{"a done", "b done", "t done", "c done", "d missing"}));
+  EXPECT_EQ(StatusLines(), (Names{"a done", "b done", "t done", "c done"}));
 }
 
 TEST_F(RunnerTest, StageJsonHasContentHashesOnly) {

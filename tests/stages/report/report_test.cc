@@ -76,12 +76,11 @@ Fixture MakeWork(const std::string& gates_yaml) {
 StageReport RunReport(const Fixture& f) {
   const Config config = Config::FromString(
       "test.yaml", "report:\n  gates: " + f.gates.string() + "\n");
-  std::unique_ptr<Stage> stage = MakeReportStage(config);
   RunContext ctx;
   ctx.work_dir = f.work;
   ctx.stage_dir = f.work / "report";
   ctx.config = &config;
-  return stage->Run(ctx);
+  return stage::report::Run(ctx);
 }
 
 TEST(Table3, OursAndPublishedAreSeparateTables) {

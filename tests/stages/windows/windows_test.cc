@@ -64,7 +64,7 @@ TEST(Windows, GatherIsChannelMajorNormalisedAndClamped) {
 
 TEST(WindowsStage, RejectsEvenWindowAndZeroStride) {
   try {
-    MakeWindowsStage(
+    stage::windows::Spec().params(
         Config::FromString("x.yaml", "pae:\n  window_length: 40\n"));
     FAIL();
   } catch (const InputError& e) {
@@ -72,7 +72,7 @@ TEST(WindowsStage, RejectsEvenWindowAndZeroStride) {
         std::string(e.what()),
         "x.yaml:2: pae.window_length: must be odd (a centred window), got 40");
   }
-  EXPECT_THROW(MakeWindowsStage(Config::FromString(
+  EXPECT_THROW(stage::windows::Spec().params(Config::FromString(
                    "x.yaml", "windows:\n  train_stride: 0\n")),
                InputError);
 }
