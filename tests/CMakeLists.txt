@@ -163,6 +163,7 @@ if(TARGET comand_torch_plugin)
   comand_add_test(NAME comand_torch_tests LABEL torch
     SRCS
       stages/l2m/torch/l2m_test.cc
+      stages/nn/train_loop_test.cc
       stages/nn/transformer_blocks_test.cc
       stages/pae/torch/pae_model_test.cc
       stages/pae/torch/pae_train_test.cc

@@ -7,6 +7,7 @@
 #include <torch/torch.h>
 
 #include "pipeline/core/error.h"
+#include "stages/nn/train_loop.h"
 
 namespace comand::eval_torch {
 
@@ -53,27 +54,41 @@ ClassifierFit TrainActionClassifier(const torch::Tensor& windows,
   ClassifierFit fit;
   fit.model = ActionClassifier(windows.size(2), num_labels, options);
   fit.model->to(device);
-  fit.model->train();
-  torch::optim::AdamW opt(
-      fit.model->parameters(),
-      torch::optim::AdamWOptions(options.lr).weight_decay(0.01));
-  std::mt19937_64 rng(seed ^ 0x6a09e667f3bcc908ull);
   const torch::Tensor x_all = windows.to(device);
   const torch::Tensor y_all = labels.to(device);
-  std::vector<double> losses;
-  std::vector<int64_t> index(options.batch_size);
-  for (int64_t step = 0; step < options.steps; ++step) {
-    for (int64_t& i : index) i = static_cast<int64_t>(rng() % n);
+  // Windows drawn with replacement by one generator for the whole run (no
+  // epochs, no validation, no checkpoints: training takes seconds).
+  std::mt19937_64 sampler(seed ^ 0x6a09e667f3bcc908ull);
+  torch_stages::TrainLoopSpec spec;
+  spec.name = "action classifier";
+  spec.model = fit.model.ptr();
+  spec.num_samples = n;
+  spec.batch_size = options.batch_size;
+  spec.epochs = 0;
+  spec.steps = options.steps;
+  spec.seed = seed;
+  spec.optimizer = torch_stages::MakeAdamW(fit.model->parameters(),
+                                           options.lr,
+                                           /*weight_decay=*/0.01);
+  spec.sample = [&sampler, n, &options](int64_t /*step*/) {
+    std::vector<int64_t> index(options.batch_size);
+    for (int64_t& i : index) i = static_cast<int64_t>(sampler() % n);
+    return index;
+  };
+  spec.step_seeds = [seed](int64_t step) {
+    torch_stages::StepSeeds seeds;
+    seeds.torch = seed + 0x9e3779b97f4a7c15ull * (step + 1);
+    return seeds;
+  };
+  spec.train_loss = [&](const std::vector<int64_t>& index,
+                        std::mt19937_64* /*rng*/) {
     const torch::Tensor rows = torch::tensor(index).to(device);
-    torch::manual_seed(seed + 0x9e3779b97f4a7c15ull * (step + 1));
-    opt.zero_grad();
-    const torch::Tensor loss = torch::nn::functional::cross_entropy(
+    return torch::nn::functional::cross_entropy(
         fit.model->forward(x_all.index_select(0, rows)),
         y_all.index_select(0, rows));
-    loss.backward();
-    opt.step();
-    losses.push_back(loss.item<double>());
-  }
+  };
+  const std::vector<double> losses =
+      torch_stages::RunTrainLoop(spec, /*checkpoints=*/nullptr).step_losses;
   const size_t m = std::min<size_t>(20, losses.size());
   if (m > 0) {
     for (size_t i = 0; i < m; ++i) {

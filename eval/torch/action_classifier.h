@@ -4,12 +4,12 @@
 // (models.md §0, the PAE/L2M input), its last layer's final hidden state
 // into a linear layer over the labels.
 //
-// Training: AdamW (weight decay 0.01) on cross-entropy, batches of
-// `batch_size` windows drawn uniformly with replacement by a
-// std::mt19937_64 seeded with the run seed; libtorch's generator is seeded
-// from the seed before the weights are made and before each step (dropout),
-// so a run repeats exactly at a fixed thread count. No checkpoints: training
-// takes seconds.
+// Training runs the one training loop (stages/nn/train_loop.h): AdamW
+// (weight decay 0.01) on cross-entropy, batches of `batch_size` windows
+// drawn uniformly with replacement by a std::mt19937_64 seeded with the run
+// seed; libtorch's generator is seeded from the seed before the weights are
+// made and before each step (dropout), so a run repeats exactly at a fixed
+// thread count. No validation and no checkpoints: training takes seconds.
 
 #include <cstdint>
 #include <vector>

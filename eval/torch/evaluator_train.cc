@@ -1,21 +1,19 @@
 #include "eval/torch/evaluator_train.h"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include <glog/logging.h>
 #include <torch/nn/utils/clip_grad.h>
+#include <torch/optim/adam.h>
 #include <torch/serialize.h>
 #include <torch/serialize/input-archive.h>
 #include <torch/serialize/output-archive.h>
 
 #include "pipeline/core/checkpoint.h"
 #include "pipeline/core/error.h"
-#include "pipeline/core/file_util.h"
-#include "pipeline/core/logging.h"
 #include "pipeline/core/text/pos.h"
-#include "stages/pae/torch/pae_train.h"
+#include "stages/nn/train_loop.h"
 
 namespace comand::eval_torch {
 namespace {
@@ -39,24 +37,60 @@ int64_t DrawShift(std::mt19937_64* rng, int64_t rows) {
       UniformBelow(rng, static_cast<uint64_t>(rows - 1)));
 }
 
-int64_t ReadInt(torch::serialize::InputArchive& archive,
-                const std::string& key) {
-  c10::IValue value;
-  archive.read(key, value);
-  return value.toInt();
-}
+// The two Adam optimisers of §4 (text encoder; motion encoder with the
+// movement encoder), each network's gradient norm clipped to clip_norm
+// before its step. Checkpointed as torch::optim archives "text_opt" and
+// "motion_opt".
+class EvaluatorOptimizer : public torch_stages::TrainOptimizer {
+ public:
+  EvaluatorOptimizer(Evaluator model, const EvaluatorOptions& options)
+      : clip_norm_(options.clip_norm),
+        text_params_(model->text_encoder->parameters()),
+        motion_params_(model->motion_encoder->parameters()) {
+    for (const auto& p : model->movement_encoder->parameters())
+      motion_params_.push_back(p);
+    text_opt_ = std::make_unique<torch::optim::Adam>(
+        text_params_, torch::optim::AdamOptions(options.lr));
+    motion_opt_ = std::make_unique<torch::optim::Adam>(
+        motion_params_, torch::optim::AdamOptions(options.lr));
+  }
+  void ZeroGrad() override {
+    text_opt_->zero_grad();
+    motion_opt_->zero_grad();
+  }
+  void Step(int64_t /*step*/) override {
+    torch::nn::utils::clip_grad_norm_(text_params_, clip_norm_);
+    torch::nn::utils::clip_grad_norm_(motion_params_, clip_norm_);
+    text_opt_->step();
+    motion_opt_->step();
+  }
+  void Save(torch::serialize::OutputArchive* archive) const override {
+    torch::serialize::OutputArchive text_opt, motion_opt;
+    text_opt_->save(text_opt);
+    motion_opt_->save(motion_opt);
+    archive->write("text_opt", text_opt);
+    archive->write("motion_opt", motion_opt);
+  }
+  void Load(torch::serialize::InputArchive* archive) override {
+    torch::serialize::InputArchive text_opt, motion_opt;
+    archive->read("text_opt", text_opt);
+    archive->read("motion_opt", motion_opt);
+    text_opt_->load(text_opt);
+    motion_opt_->load(motion_opt);
+  }
 
-std::vector<torch::Tensor> CloneParameters(Evaluator model) {
-  std::vector<torch::Tensor> out;
-  for (const auto& p : model->parameters()) out.push_back(p.detach().clone());
-  return out;
-}
+ private:
+  double clip_norm_;
+  std::vector<torch::Tensor> text_params_, motion_params_;
+  std::unique_ptr<torch::optim::Adam> text_opt_, motion_opt_;
+};
 
-void RestoreParameters(Evaluator model, const std::vector<torch::Tensor>& v) {
-  torch::NoGradGuard no_grad;
-  auto params = model->parameters();
-  CHECK_EQ(params.size(), v.size());
-  for (size_t i = 0; i < v.size(); ++i) params[i].copy_(v[i]);
+// The seeds of step k (see the header's determinism note).
+torch_stages::StepSeeds EvaluatorStepSeeds(uint64_t seed, int64_t step) {
+  torch_stages::StepSeeds seeds;
+  seeds.rng = seed + kStepSeedMix * static_cast<uint64_t>(step + 1);
+  seeds.torch = seeds.rng + 1;
+  return seeds;
 }
 
 }  // namespace
@@ -278,98 +312,6 @@ ValidationResult Validate(Evaluator model,
   return r;
 }
 
-// ---------------------------------------------------------------- trainer
-
-EvaluatorTrainer::EvaluatorTrainer(Evaluator model,
-                                   const EvaluatorOptions& options,
-                                   int64_t num_clips,
-                                   uint64_t seed)
-    : model_(std::move(model)),
-      options_(options),
-      num_clips_(num_clips),
-      seed_(seed) {
-  CHECK_GE(num_clips, 2);
-  batch_rows_ = std::min(options.batch_size, num_clips);
-  steps_per_epoch_ = num_clips / batch_rows_;
-  total_steps_ =
-      options.steps > 0 ? options.steps : options.epochs * steps_per_epoch_;
-  text_params_ = model_->text_encoder->parameters();
-  motion_params_ = model_->motion_encoder->parameters();
-  for (const auto& p : model_->movement_encoder->parameters())
-    motion_params_.push_back(p);
-  text_opt_ = std::make_unique<torch::optim::Adam>(
-      text_params_, torch::optim::AdamOptions(options.lr));
-  motion_opt_ = std::make_unique<torch::optim::Adam>(
-      motion_params_, torch::optim::AdamOptions(options.lr));
-}
-
-std::vector<int64_t> EvaluatorTrainer::BatchIndices() {
-  const int64_t epoch = step_ / steps_per_epoch_;
-  if (epoch != permutation_epoch_) {
-    permutation_ = torch_stages::EpochPermutation(num_clips_, seed_, epoch);
-    permutation_epoch_ = epoch;
-  }
-  const int64_t begin = (step_ % steps_per_epoch_) * batch_rows_;
-  return std::vector<int64_t>(permutation_.begin() + begin,
-                              permutation_.begin() + begin + batch_rows_);
-}
-
-std::mt19937_64 EvaluatorTrainer::StepRng() const {
-  return std::mt19937_64(seed_ +
-                         kStepSeedMix * static_cast<uint64_t>(step_ + 1));
-}
-
-double EvaluatorTrainer::TrainStep(const EvaluatorBatch& batch, int64_t shift) {
-  model_->train();
-  // The movement encoder's dropout draws from libtorch's generator: seed it
-  // per step so that a resumed run repeats the uninterrupted one.
-  torch::manual_seed(seed_ + kStepSeedMix * static_cast<uint64_t>(step_ + 1) +
-                     1);
-  text_opt_->zero_grad();
-  motion_opt_->zero_grad();
-  const torch::Tensor t =
-      model_->EncodeText(batch.words, batch.pos, batch.cap_lens);
-  const torch::Tensor m = model_->EncodeMotion(batch.motions, batch.m_lens);
-  torch::Tensor loss = ContrastiveLoss(t, m, options_.margin, shift);
-  loss.backward();
-  torch::nn::utils::clip_grad_norm_(text_params_, options_.clip_norm);
-  torch::nn::utils::clip_grad_norm_(motion_params_, options_.clip_norm);
-  text_opt_->step();
-  motion_opt_->step();
-  ++step_;
-  return loss.item<double>();
-}
-
-void EvaluatorTrainer::Save(const std::string& path) const {
-  torch::serialize::OutputArchive archive, model, text_opt, motion_opt;
-  model_->save(model);
-  text_opt_->save(text_opt);
-  motion_opt_->save(motion_opt);
-  archive.write("model", model);
-  archive.write("text_opt", text_opt);
-  archive.write("motion_opt", motion_opt);
-  archive.write("step", c10::IValue(step_));
-  archive.write("seed", c10::IValue(static_cast<int64_t>(seed_)));
-  archive.write("num_clips", c10::IValue(num_clips_));
-  archive.save_to(path);
-}
-
-void EvaluatorTrainer::Load(const std::string& path) {
-  torch::serialize::InputArchive archive, model, text_opt, motion_opt;
-  archive.load_from(path);
-  if (ReadInt(archive, "seed") != static_cast<int64_t>(seed_) ||
-      ReadInt(archive, "num_clips") != num_clips_) {
-    throw InputError(path, "", "checkpoint of another seed or data set");
-  }
-  archive.read("model", model);
-  archive.read("text_opt", text_opt);
-  archive.read("motion_opt", motion_opt);
-  model_->load(model);
-  text_opt_->load(text_opt);
-  motion_opt_->load(motion_opt);
-  step_ = ReadInt(archive, "step");
-}
-
 // ---------------------------------------------------------------- loop
 
 TrainResult TrainEvaluator(Evaluator model,
@@ -383,93 +325,49 @@ TrainResult TrainEvaluator(Evaluator model,
   if (train.size() < 2)
     throw InputError("evaluator", "train", "needs at least 2 training clips");
   model->to(device);
-  EvaluatorTrainer trainer(model, options, train.size(), seed);
-  TrainResult result;
-  double best_val = INFINITY;
-  std::vector<torch::Tensor> best;
-  if (checkpoints != nullptr) {
-    if (const auto last = checkpoints->LatestStep()) {
-      const std::string path = checkpoints->PathFor(*last).string();
-      trainer.Load(path);
-      const Json h = ReadJson(path + ".json");
-      result.epochs = h.at("epochs");
-      result.kept_epoch = h.at("kept_epoch").get<int64_t>();
-      best_val = h.at("best_val").get<double>();
-      torch::load(model, (checkpoints->dir() / "best.pt").string());
-      best = CloneParameters(model);
-      trainer.Load(path);  // the current parameters again
-      LOG(INFO) << "evaluator: resumed from step " << trainer.StepIndex();
-    }
-  }
-  result.resumed_from_step = trainer.StepIndex();
-  int64_t last_checkpoint = trainer.StepIndex();
-  const auto start = std::chrono::steady_clock::now();
-  Progress progress("evaluator", trainer.TotalSteps());
-  progress.Update(trainer.StepIndex());
-  double epoch_loss = 0;
-  int64_t epoch_steps = 0;
-  while (!trainer.Done()) {
-    std::mt19937_64 rng = trainer.StepRng();
-    const std::vector<int64_t> idx = trainer.BatchIndices();
+  torch_stages::TrainLoopSpec spec;
+  spec.name = "evaluator";
+  spec.model = model.ptr();
+  spec.num_samples = static_cast<int64_t>(train.size());
+  spec.batch_size = std::min(options.batch_size, spec.num_samples);
+  spec.drop_last = true;
+  spec.epochs = options.epochs;
+  spec.steps = options.steps;
+  spec.seed = seed;
+  spec.optimizer = std::make_shared<EvaluatorOptimizer>(model, options);
+  spec.step_seeds = [seed](int64_t step) {
+    return EvaluatorStepSeeds(seed, step);
+  };
+  spec.checkpoint_min_steps = kCheckpointSteps;
+  const int64_t rows = spec.batch_size;
+  spec.train_loss = [&, rows](const std::vector<int64_t>& idx,
+                              std::mt19937_64* rng) {
     const EvaluatorBatch batch =
-        MakeEvaluatorBatch(train, idx, table, &rng, device);
-    epoch_loss +=
-        trainer.TrainStep(batch, DrawShift(&rng, trainer.BatchRows()));
-    ++epoch_steps;
-    progress.Update(trainer.StepIndex());
-    const bool epoch_end =
-        trainer.StepIndex() % trainer.StepsPerEpoch() == 0 || trainer.Done();
-    if (!epoch_end) continue;
-    const int64_t epoch = (trainer.StepIndex() - 1) / trainer.StepsPerEpoch();
-    const ValidationResult v =
-        Validate(model, val, table, options, seed, device);
-    const double train_loss = epoch_loss / static_cast<double>(epoch_steps);
-    result.epochs.push_back(
-        {{"epoch", epoch},
-         {"steps", trainer.StepIndex()},
-         {"train_loss", train_loss},
-         {"val_loss", std::isnan(v.loss) ? Json(nullptr) : Json(v.loss)}});
-    const double score =
-        std::isnan(v.loss) ? -static_cast<double>(epoch) : v.loss;
-    if (score < best_val) {
-      best_val = score;
-      result.kept_epoch = epoch;
-      best = CloneParameters(model);
-      if (checkpoints != nullptr) {
-        const std::string p = (checkpoints->dir() / "best.pt").string();
-        const std::string tmp = TempPathFor(p);
-        torch::save(model, tmp);
-        CommitFile(tmp, p);
-      }
-    }
-    VLOG(1) << "evaluator epoch " << epoch << ": train loss " << train_loss
-            << ", val loss " << v.loss << ", val R@3 " << v.r_precision[2];
-    // Checkpoint at epoch ends, but at most every kCheckpointSteps steps
-    // (small data sets have epochs of a few steps) and always at the end.
-    const bool checkpoint_now =
-        trainer.Done() ||
-        trainer.StepIndex() - last_checkpoint >= kCheckpointSteps;
-    if (checkpoints != nullptr && checkpoint_now) {
-      const int64_t step = trainer.StepIndex();
-      last_checkpoint = step;
-      WriteJson(checkpoints->PathFor(step).string() + ".json",
-                {{"epochs", result.epochs},
-                 {"kept_epoch", result.kept_epoch},
-                 {"best_val", best_val}});
-      trainer.Save(checkpoints->TempPathFor(step).string());
-      checkpoints->Commit(step);
-    }
-    epoch_loss = 0;
-    epoch_steps = 0;
-  }
-  progress.Finish();
-  result.seconds =
-      std::chrono::duration<double>(std::chrono::steady_clock::now() - start)
-          .count();
-  if (!best.empty()) RestoreParameters(model, best);
+        MakeEvaluatorBatch(train, idx, table, rng, device);
+    const int64_t shift = DrawShift(rng, rows);
+    const torch::Tensor t =
+        model->EncodeText(batch.words, batch.pos, batch.cap_lens);
+    const torch::Tensor m = model->EncodeMotion(batch.motions, batch.m_lens);
+    return ContrastiveLoss(t, m, options.margin, shift);
+  };
+  ValidationResult last;
+  spec.val_loss = [&] {
+    last = Validate(model, val, table, options, seed, device);
+    return last.loss;
+  };
+  spec.epoch_note = [&last](int64_t /*steps_done*/) {
+    return ", val R@3 " + std::to_string(last.r_precision[2]);
+  };
+  const torch_stages::TrainLoopResult r =
+      torch_stages::RunTrainLoop(spec, checkpoints);
+  TrainResult result;
+  result.epochs = r.epochs;
+  result.kept_epoch = r.kept_epoch;
+  result.steps = r.total_steps;
+  result.resumed_from_step = r.resumed_from_step;
+  result.seconds = r.seconds;
   model->eval();
   result.validation = Validate(model, val, table, options, seed, device);
-  result.steps = trainer.TotalSteps();
   return result;
 }
 

@@ -18,11 +18,12 @@
 // together with the movement encoder), each network's gradient norm clipped
 // to clip_norm, all three trained jointly from random initialisation.
 //
-// Determinism. The batch order of epoch e is pae_train.h's EpochPermutation
-// (seed, e); the draws of step k (captions, crops, shift) come from a
-// std::mt19937_64 seeded with (seed, k), and libtorch's generator (the
-// movement encoder's dropout) is seeded from (seed, k) before each step;
-// validation uses fixed draws. A run
+// Determinism. The batch order of epoch e is train_loop.h's
+// EpochPermutation(seed, e); the draws of step k (captions, crops, shift)
+// come from a std::mt19937_64 seeded with seed + φ·(k + 1) (φ the 64-bit
+// golden ratio), and libtorch's generator (the movement encoder's dropout)
+// is seeded with seed + φ·(k + 1) + 1 before each step; validation uses
+// fixed draws. A run
 // resumed from a checkpoint repeats the uninterrupted run at the same thread
 // count.
 
@@ -33,7 +34,6 @@
 #include <string>
 #include <vector>
 
-#include <torch/optim/adam.h>
 #include <torch/types.h>
 
 #include "eval/torch/evaluator_model.h"
@@ -123,53 +123,22 @@ ValidationResult Validate(Evaluator model,
                           uint64_t seed,
                           torch::Device device);
 
-class EvaluatorTrainer {
- public:
-  // num_clips >= 2; batches are min(batch_size, num_clips) clips, drop_last.
-  EvaluatorTrainer(Evaluator model,
-                   const EvaluatorOptions& options,
-                   int64_t num_clips,
-                   uint64_t seed);
-  std::vector<int64_t> BatchIndices();
-  // The draws of the current step.
-  std::mt19937_64 StepRng() const;
-  // One step; returns the loss before the update. `shift` < batch rows.
-  double TrainStep(const EvaluatorBatch& batch, int64_t shift);
-  int64_t StepIndex() const { return step_; }
-  int64_t TotalSteps() const { return total_steps_; }
-  int64_t StepsPerEpoch() const { return steps_per_epoch_; }
-  int64_t BatchRows() const { return batch_rows_; }
-  bool Done() const { return step_ >= total_steps_; }
-  void Save(const std::string& path) const;
-  // Throws InputError when the checkpoint is for another seed or data size.
-  void Load(const std::string& path);
-
- private:
-  Evaluator model_;
-  EvaluatorOptions options_;
-  int64_t num_clips_;
-  uint64_t seed_;
-  int64_t batch_rows_, steps_per_epoch_, total_steps_;
-  int64_t step_ = 0;
-  std::vector<torch::Tensor> text_params_, motion_params_;
-  std::unique_ptr<torch::optim::Adam> text_opt_, motion_opt_;
-  int64_t permutation_epoch_ = -1;
-  std::vector<int64_t> permutation_;
-};
-
-// The whole training loop: trains `model` in place, validates after every
-// epoch, keeps the parameters of the lowest validation loss (the last epoch
-// without validation clips) and leaves them in `model`. With `checkpoints`,
-// it checkpoints at the end of an epoch once 50 steps have passed since the
-// last checkpoint (every epoch when epochs are longer), and at the end; it
-// resumes from the latest one.
+// Trains `model` in place with the one training loop
+// (stages/nn/train_loop.h): batches of min(batch_size, |train|) clips,
+// drop_last; the two Adam optimisers with clipping; validation (Validate)
+// after every epoch; the parameters of the lowest validation loss (the last
+// epoch without validation clips) left in `model`, in eval mode. With
+// `checkpoints`, it checkpoints at the end of an epoch once 50 steps have
+// passed since the last checkpoint (every epoch when epochs are longer), and
+// at the end; it resumes from the latest one. Throws InputError with fewer
+// than 2 training clips.
 struct TrainResult {
   Json epochs = Json::array();  // {epoch, steps, train_loss, val_loss}
   int64_t kept_epoch = -1;
   ValidationResult validation;  // of the kept model
   int64_t steps = 0;
   int64_t resumed_from_step = 0;
-  double seconds = 0;
+  double seconds = 0;  // of the steps this call ran
 };
 TrainResult TrainEvaluator(Evaluator model,
                            const EvaluatorOptions& options,

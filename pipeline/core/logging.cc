@@ -46,8 +46,12 @@ std::string FormatDuration(double s) {
   return buf;
 }
 
-Progress::Progress(std::string what, int64_t total, double interval_seconds)
+Progress::Progress(std::string what,
+                   int64_t total,
+                   double interval_seconds,
+                   std::string unit)
     : what_(std::move(what)),
+      unit_(std::move(unit)),
       total_(total),
       interval_(interval_seconds),
       tty_(isatty(STDERR_FILENO) != 0 && g_verbosity != Verbosity::kQuiet),
@@ -71,7 +75,7 @@ std::string Progress::Line() const {
   ss << what_ << " [" << done_ << "/" << total_ << "] ";
   char buf[32];
   std::snprintf(buf, sizeof(buf), "%.1f", rate);
-  ss << buf << " items/s";
+  ss << buf << " " << unit_ << "/s";
   if (rate > 0 && total_ > done_)
     ss << ", " << FormatDuration((total_ - done_) / rate) << " left";
   return ss.str();
@@ -103,8 +107,8 @@ void Progress::Finish(const std::string& extra) {
   char rate[32];
   std::snprintf(
       rate, sizeof(rate), "%.1f", elapsed > 0 ? done_ / elapsed : 0.0);
-  LOG(INFO) << what_ << ": " << done_ << " items in " << FormatDuration(elapsed)
-            << " (" << rate << "/s)" << extra;
+  LOG(INFO) << what_ << ": " << done_ << " " << unit_ << " in "
+            << FormatDuration(elapsed) << " (" << rate << "/s)" << extra;
 }
 
 }  // namespace comand

@@ -4,7 +4,8 @@
 // Everything logs through glog to stderr. Long loops report through
 // Progress: on a terminal a single line redrawn in place
 // ("ingest [312/524] 41.3 items/s, 5 s left"), otherwise a log line every
-// `interval_seconds`; Finish() logs the one-line summary.
+// `interval_seconds`; Finish() logs the one-line summary. The counted unit
+// is "items" unless the caller names another ("steps" for training loops).
 
 #include <chrono>
 #include <cstdint>
@@ -21,23 +22,28 @@ void SetVerbosity(Verbosity verbosity);
 
 class Progress {
  public:
-  // `what` names the loop in the output ("ingest", "pae epoch 3").
-  Progress(std::string what, int64_t total, double interval_seconds = 10.0);
+  // `what` names the loop in the output ("ingest", "pae epoch 3"); `unit`
+  // names what `total` counts ("items", "steps"), as the output prints it.
+  Progress(std::string what,
+           int64_t total,
+           double interval_seconds = 10.0,
+           std::string unit = "items");
   ~Progress();
-  // Reports that `done` items of `total` are complete. Thread-compatible,
+  // Reports that `done` units of `total` are complete. Thread-compatible,
   // not thread-safe: call it from one thread (outside parallel regions, or
   // from the thread that owns the counter).
   void Update(int64_t done);
   // Adds `n` to the done count.
   void Advance(int64_t n = 1) { Update(done_ + n); }
-  // Logs "<what>: <done> items in <s> s (<rate>/s)<extra>" once.
+  // Logs "<what>: <done> <unit> in <s> s (<rate>/s)<extra>" once.
   void Finish(const std::string& extra = "");
   double ElapsedSeconds() const;
-  // "<what> [done/total] <rate> items/s, <eta> left".
+  // "<what> [done/total] <rate> <unit>/s, <eta> left".
   std::string Line() const;
 
  private:
   std::string what_;
+  std::string unit_;
   int64_t total_ = 0, done_ = 0;
   double interval_;
   bool tty_ = false, finished_ = false, drawn_ = false;

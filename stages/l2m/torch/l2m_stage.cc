@@ -114,6 +114,72 @@ L2mBatch MakeBatch(const L2mData& d,
   return batch;
 }
 
+// The validation loss SL1(D(E_lat(l)), x) over the validation clips,
+// weighted by valid frames; NaN without validation clips.
+double L2mValidationLoss(L2mModel& model,
+                         const L2mData& d,
+                         const stages::L2mOptions& options,
+                         torch::Device device) {
+  if (d.val.empty()) return std::nan("");
+  double sum = 0, count = 0;
+  for (size_t b = 0; b < d.val.size();
+       b += static_cast<size_t>(options.batch_size)) {
+    std::vector<int64_t> idx;
+    for (size_t i = b;
+         i <
+         std::min(d.val.size(), b + static_cast<size_t>(options.batch_size));
+         ++i)
+      idx.push_back(static_cast<int64_t>(i));
+    const L2mBatch batch =
+        MakeBatch(d, d.val, idx, options.max_frames, 0, nullptr, device);
+    const double w = batch.motion_valid.sum().item<double>();
+    sum += w * MaskedSmoothL1(
+                   model->Decode(
+                       batch.latents, batch.latent_valid, batch.motion_valid),
+                   batch.motion,
+                   batch.motion_valid)
+                   .item<double>();
+    count += w;
+  }
+  return sum / count;
+}
+
+// L2M's pieces of the training loop: AdamW, the loss of a cropped and
+// blanked batch, the validation loss.
+TrainLoopSpec L2mLoopSpec(L2mModel model,
+                          const stages::L2mOptions& options,
+                          const L2mData& d,
+                          uint64_t seed,
+                          torch::Device device) {
+  TrainLoopSpec spec;
+  spec.name = "l2m";
+  spec.model = model.ptr();
+  spec.num_samples = static_cast<int64_t>(d.train.size());
+  spec.batch_size = options.batch_size;
+  spec.epochs = options.epochs;
+  spec.steps = options.steps;
+  spec.seed = seed;
+  spec.lr = options.lr;
+  spec.weight_decay = options.weight_decay;
+  spec.train_loss = [model, &options, &d, device](
+                        const std::vector<int64_t>& idx,
+                        std::mt19937_64* rng) mutable {
+    return model
+        ->Loss(MakeBatch(d,
+                         d.train,
+                         idx,
+                         options.max_frames,
+                         options.blank_probability,
+                         rng,
+                         device))
+        .total;
+  };
+  spec.val_loss = [model, &options, &d, device]() mutable {
+    return L2mValidationLoss(model, d, options, device);
+  };
+  return spec;
+}
+
 }  // namespace
 
 LatentTable ReadLatentTable(const std::string& path) {
@@ -195,52 +261,8 @@ StageReport RunL2mStage(const RunContext& ctx) {
   LOG(INFO) << "l2m: " << parameters << " parameters, " << d.train.size()
             << " training clips, " << d.val.size() << " validation clips";
 
-  TrainLoopSpec spec;
-  spec.name = "l2m";
-  spec.model = model.ptr();
-  spec.num_samples = static_cast<int64_t>(d.train.size());
-  spec.batch_size = options.batch_size;
-  spec.epochs = options.epochs;
-  spec.steps = options.steps;
-  spec.seed = ctx.seed;
-  spec.lr = options.lr;
-  spec.weight_decay = options.weight_decay;
-  spec.train_loss = [&](const std::vector<int64_t>& idx, std::mt19937_64* rng) {
-    return model
-        ->Loss(MakeBatch(d,
-                         d.train,
-                         idx,
-                         options.max_frames,
-                         options.blank_probability,
-                         rng,
-                         device))
-        .total;
-  };
-  spec.val_loss = [&]() -> double {
-    if (d.val.empty()) return std::nan("");
-    double sum = 0, count = 0;
-    for (size_t b = 0; b < d.val.size();
-         b += static_cast<size_t>(options.batch_size)) {
-      std::vector<int64_t> idx;
-      for (size_t i = b;
-           i <
-           std::min(d.val.size(), b + static_cast<size_t>(options.batch_size));
-           ++i)
-        idx.push_back(static_cast<int64_t>(i));
-      const L2mBatch batch =
-          MakeBatch(d, d.val, idx, options.max_frames, 0, nullptr, device);
-      const double w = batch.motion_valid.sum().item<double>();
-      sum += w * MaskedSmoothL1(
-                     model->Decode(
-                         batch.latents, batch.latent_valid, batch.motion_valid),
-                     batch.motion,
-                     batch.motion_valid)
-                     .item<double>();
-      count += w;
-    }
-    return sum / count;
-  };
-  const TrainLoopResult r = RunTrainLoop(spec, ctx.checkpoints);
+  const TrainLoopResult r = RunTrainLoop(
+      L2mLoopSpec(model, options, d, ctx.seed, device), ctx.checkpoints);
 
   model->to(torch::kCPU);
   const std::string tmp = TempPathFor((ctx.stage_dir / "model.pt").string());

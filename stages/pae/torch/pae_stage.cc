@@ -2,6 +2,8 @@
 
 #include <cmath>
 #include <filesystem>
+#include <memory>
+#include <sstream>
 
 #include <glog/logging.h>
 #include <torch/serialize.h>
@@ -12,6 +14,8 @@
 #include "pipeline/core/json_io.h"
 #include "pipeline/core/logging.h"
 #include "stages/nn/torch_runtime.h"
+#include "stages/nn/train_loop.h"
+#include "stages/nn/transformer_blocks.h"
 #include "stages/pae/torch/pae_data.h"
 #include "stages/pae/torch/pae_model.h"
 #include "stages/pae/torch/pae_train.h"
@@ -86,23 +90,41 @@ void SaveModel(PeriodicAutoencoder model, const fs::path& path) {
   CommitFile(tmp, path.string());
 }
 
-// Training history beside a checkpoint: epochs so far and the best epoch.
-struct History {
-  Json epochs = Json::array();
-  double best_val = INFINITY;
-  int64_t best_epoch = -1;
-  Json ToJson() const {
-    return {
-        {"epochs", epochs}, {"best_val", best_val}, {"best_epoch", best_epoch}};
-  }
-  static History FromJson(const Json& j) {
-    History h;
-    h.epochs = j.at("epochs");
-    h.best_val = j.at("best_val").get<double>();
-    h.best_epoch = j.at("best_epoch").get<int64_t>();
-    return h;
-  }
-};
+// The PAE's pieces of the training loop: AdamWR and its cosine schedule,
+// the MSE of a gathered batch, the validation MSE.
+TrainLoopSpec PaeLoopSpec(PeriodicAutoencoder model,
+                          const stages::PaeOptions& options,
+                          const PaeData& data,
+                          const std::vector<int64_t>& val,
+                          uint64_t seed,
+                          torch::Device device) {
+  const int64_t num_train = data.train.size();
+  TrainLoopSpec spec;
+  spec.name = "pae";
+  spec.model = model.ptr();
+  spec.num_samples = num_train;
+  spec.batch_size = options.batch_size;
+  spec.epochs = options.epochs;
+  spec.steps = options.steps;
+  spec.seed = seed;
+  spec.optimizer = std::make_shared<PaeAdamWR>(model, options, num_train);
+  spec.step_seeds = PaeStepSeeds;
+  spec.train_loss = [model, &options, &data, device](
+                        const std::vector<int64_t>& idx,
+                        std::mt19937_64* /*rng*/) mutable {
+    return PaeLoss(
+        model, data.Gather(data.train, idx, device), options.batch_size);
+  };
+  spec.val_loss = [model, &data, &val, device] {
+    return Evaluate(model, data, data.latent, val, device).mse;
+  };
+  spec.epoch_note = [&options, num_train](int64_t steps_done) {
+    std::ostringstream note;
+    note << ", lr " << PaeScheduleAt(options, num_train, steps_done).lr;
+    return note.str();
+  };
+  return spec;
+}
 
 }  // namespace
 
@@ -123,95 +145,40 @@ StageReport RunPaeStage(const RunContext& ctx) {
   torch::manual_seed(ctx.seed);
   PeriodicAutoencoder model(options);
   model->to(device);
-  PaeTrainer trainer(model, options, num_train, ctx.seed);
-  CheckpointStore& ckpt = *ctx.checkpoints;
-  const fs::path best_path = ckpt.dir() / "best.pt";
-  History history;
-  if (const auto last = ckpt.LatestStep()) {
-    trainer.Load(ckpt.PathFor(*last).string());
-    history =
-        History::FromJson(ReadJson(ckpt.PathFor(*last).string() + ".json"));
-    LOG(INFO) << "pae: resumed from step " << trainer.StepIndex() << " of "
-              << trainer.TotalSteps();
-  }
-  int64_t parameters = 0;
-  for (const auto& p : model->parameters()) parameters += p.numel();
+  const int64_t parameters = CountParameters(*model);
+  const TrainLoopSpec spec =
+      PaeLoopSpec(model, options, data, val, ctx.seed, device);
   LOG(INFO) << "pae: " << parameters << " parameters, " << num_train
             << " training windows, " << val.size() << " validation windows, "
-            << trainer.TotalSteps() << " steps (" << trainer.StepsPerEpoch()
-            << " per epoch)";
+            << PaeTotalSteps(options, num_train) << " steps ("
+            << StepsPerEpoch(spec) << " per epoch)";
+  const TrainLoopResult r = RunTrainLoop(spec, ctx.checkpoints);
 
-  Progress progress("pae", trainer.TotalSteps());
-  progress.Update(trainer.StepIndex());
-  const int64_t resumed_at = trainer.StepIndex();
-  double epoch_loss = 0;
-  int64_t epoch_steps = 0;
-  while (!trainer.Done()) {
-    const std::vector<int64_t> idx = trainer.BatchIndices();
-    epoch_loss +=
-        trainer.TrainStep(data.Gather(data.train, idx, device)).item<double>();
-    ++epoch_steps;
-    progress.Update(trainer.StepIndex());
-    const bool epoch_end =
-        trainer.StepIndex() % trainer.StepsPerEpoch() == 0 || trainer.Done();
-    if (!epoch_end) continue;
-    const int64_t epoch = (trainer.StepIndex() - 1) / trainer.StepsPerEpoch();
-    const double val_loss = Evaluate(model, data, data.latent, val, device).mse;
-    const double train_loss = epoch_loss / static_cast<double>(epoch_steps);
-    history.epochs.push_back({{"epoch", epoch},
-                              {"steps", trainer.StepIndex()},
-                              {"train_loss", train_loss},
-                              {"val_loss", val_loss}});
-    // Without validation windows the last epoch is kept.
-    const double score =
-        std::isnan(val_loss) ? -static_cast<double>(epoch) : val_loss;
-    if (score < history.best_val) {
-      history.best_val = score;
-      history.best_epoch = epoch;
-      SaveModel(model, best_path);
-    }
-    LOG(INFO) << "pae epoch " << epoch << ": step " << trainer.StepIndex()
-              << "/" << trainer.TotalSteps() << ", train loss " << train_loss
-              << ", val loss " << val_loss << ", lr " << trainer.Schedule().lr;
-    // History first, then the checkpoint that refers to it.
-    const int64_t step = trainer.StepIndex();
-    WriteJson(ckpt.PathFor(step).string() + ".json", history.ToJson());
-    trainer.Save(ckpt.TempPathFor(step).string());
-    ckpt.Commit(step);
-    epoch_loss = 0;
-    epoch_steps = 0;
-  }
-  const double seconds = progress.ElapsedSeconds();
-  progress.Finish();
-
-  torch::load(model, best_path.string());
   SaveModel(model, ctx.stage_dir / "model.pt");
   const double joint_error_mm =
       Evaluate(model, data, data.latent, val, device).joint_mm;
-  LOG(INFO) << "pae: kept epoch " << history.best_epoch
-            << ", validation joint error " << joint_error_mm << " mm";
-  const Json& last = history.epochs.back();
-  Json train = {{"epochs", history.epochs},
-                {"kept_epoch", history.best_epoch},
-                {"parameters", parameters},
-                {"train_windows", num_train},
-                {"val_windows", val.size()},
-                {"steps", trainer.TotalSteps()},
-                {"val_joint_error_mm", joint_error_mm}};
+  LOG(INFO) << "pae: validation joint error " << joint_error_mm << " mm";
+  const Json train = {{"epochs", r.epochs},
+                      {"kept_epoch", r.kept_epoch},
+                      {"parameters", parameters},
+                      {"train_windows", num_train},
+                      {"val_windows", val.size()},
+                      {"steps", r.total_steps},
+                      {"val_joint_error_mm", joint_error_mm}};
   WriteJson((ctx.stage_dir / "train.json").string(), train);
 
+  const Json& last = r.epochs.back();
   StageReport report;
   report.outputs = {"model.pt", "train.json"};
-  report.num_items = trainer.TotalSteps();
+  report.num_items = r.total_steps;
   report.summary = {{"final_train_loss", last["train_loss"]},
                     {"final_val_loss", last["val_loss"]},
-                    {"kept_epoch", history.best_epoch},
+                    {"kept_epoch", r.kept_epoch},
                     {"val_joint_error_mm", joint_error_mm},
                     {"parameters", parameters},
                     {"train_windows", num_train}};
-  const int64_t ran = trainer.TotalSteps() - resumed_at;
-  report.timing = {{"seconds_per_step", ran > 0 ? seconds / ran : 0.0},
-                   {"resumed_from_step", resumed_at}};
+  report.timing = {{"seconds_per_step", r.seconds_per_step},
+                   {"resumed_from_step", r.resumed_from_step}};
   return report;
 }
 

@@ -2,7 +2,6 @@
 
 #include <algorithm>
 #include <cmath>
-#include <random>
 #include <utility>
 
 #include <torch/serialize/input-archive.h>
@@ -16,16 +15,6 @@ namespace {
 constexpr double kBeta1 = 0.9;
 constexpr double kBeta2 = 0.999;
 constexpr double kAdamEpsilon = 1e-8;
-
-// A uniform draw in [0, bound) from the full 64-bit output: reject the
-// lowest (2^64 mod bound) values so every residue is equally likely.
-uint64_t UniformBelow(std::mt19937_64* rng, uint64_t bound) {
-  const uint64_t threshold = (0 - bound) % bound;  // 2^64 mod bound
-  while (true) {
-    const uint64_t r = (*rng)();
-    if (r >= threshold) return r % bound;
-  }
-}
 
 // The cosine period T in epochs.
 double PeriodEpochs(const PaeOptions& options, int64_t num_windows) {
@@ -79,36 +68,38 @@ PaeSchedule PaeScheduleAt(const PaeOptions& options,
   return s;
 }
 
-std::vector<int64_t> EpochPermutation(int64_t num_windows,
-                                      uint64_t seed,
-                                      int64_t epoch) {
-  std::vector<int64_t> order(static_cast<size_t>(num_windows));
-  for (int64_t i = 0; i < num_windows; ++i) order[i] = i;
-  std::mt19937_64 rng(seed + static_cast<uint64_t>(epoch));
-  for (int64_t i = num_windows - 1; i > 0; --i) {
-    const auto j =
-        static_cast<int64_t>(UniformBelow(&rng, static_cast<uint64_t>(i) + 1));
-    std::swap(order[i], order[j]);
-  }
-  return order;
+torch::Tensor PaeLoss(PeriodicAutoencoder& model,
+                      const torch::Tensor& batch,
+                      int64_t max_batch) {
+  TORCH_CHECK(
+      batch.dim() == 3 && batch.size(0) > 0 && batch.size(0) <= max_batch,
+      "PaeLoss: expected a batch of 1..",
+      max_batch,
+      " windows [b, D, Tw], got ",
+      batch.sizes());
+  const PaeOutput out = model->forward(batch);
+  return torch::mse_loss(out.reconstruction, batch);
 }
 
-PaeTrainer::PaeTrainer(PeriodicAutoencoder model,
-                       const PaeOptions& options,
-                       int64_t num_windows,
-                       uint64_t seed)
-    : model_(std::move(model)),
-      options_(options),
+StepSeeds PaeStepSeeds(int64_t /*step*/) {
+  StepSeeds seeds;
+  seeds.seed_torch = false;
+  return seeds;
+}
+
+// ---------------------------------------------------------------- AdamWR
+
+PaeAdamWR::PaeAdamWR(PeriodicAutoencoder model,
+                     const PaeOptions& options,
+                     int64_t num_windows)
+    : options_(options),
       num_windows_(num_windows),
-      seed_(seed),
-      steps_per_epoch_(PaeStepsPerEpoch(num_windows, options.batch_size)),
-      total_steps_(PaeTotalSteps(options, num_windows)),
-      parameters_(model_->parameters()) {
-  TORCH_CHECK(!parameters_.empty(), "PaeTrainer: the model has no parameters");
+      parameters_(model->parameters()) {
+  TORCH_CHECK(!parameters_.empty(), "PaeAdamWR: the model has no parameters");
   Flatten();
 }
 
-bool PaeTrainer::IsFlat() const {
+bool PaeAdamWR::IsFlat() const {
   const auto* base = static_cast<const char*>(flat_.data_ptr());
   int64_t offset = 0;
   for (const torch::Tensor& p : parameters_) {
@@ -122,7 +113,7 @@ bool PaeTrainer::IsFlat() const {
   return true;
 }
 
-void PaeTrainer::Flatten() {
+void PaeAdamWR::Flatten() {
   torch::NoGradGuard no_grad;
   int64_t total = 0;
   for (const torch::Tensor& p : parameters_) total += p.numel();
@@ -153,6 +144,71 @@ void PaeTrainer::Flatten() {
   denom_ = torch::empty({total}, like);
 }
 
+void PaeAdamWR::ZeroGrad() {
+  if (!IsFlat()) Flatten();
+  // No zeroing: with undefined grads, backward hands each parameter its
+  // freshly computed gradient instead of adding it to a zeroed one.
+  for (torch::Tensor& p : parameters_) p.mutable_grad().reset();
+}
+
+void PaeAdamWR::Step(int64_t step) {
+  const PaeSchedule schedule = PaeScheduleAt(options_, num_windows_, step);
+  torch::NoGradGuard no_grad;
+  grad_views_.clear();
+  for (const torch::Tensor& p : parameters_) {
+    TORCH_CHECK(p.grad().defined(), "PaeAdamWR: a parameter got no gradient");
+    grad_views_.push_back(p.grad().reshape({-1}));
+  }
+  torch::cat_out(flat_grad_, grad_views_, 0);
+  const double k = static_cast<double>(step + 1);
+  const double bias1 = 1.0 - std::pow(kBeta1, k);
+  const double bias2 = 1.0 - std::pow(kBeta2, k);
+  exp_avg_.mul_(kBeta1).add_(flat_grad_, 1.0 - kBeta1);
+  exp_avg_sq_.mul_(kBeta2).addcmul_(flat_grad_, flat_grad_, 1.0 - kBeta2);
+  torch::sqrt_out(denom_, exp_avg_sq_).add_(kAdamEpsilon);
+  // The update does not read p, so decaying first is the reference's
+  // p·(1 − wd_t) − step exactly.
+  flat_.mul_(1.0 - schedule.weight_decay);
+  flat_.addcdiv_(exp_avg_, denom_, -schedule.lr * std::sqrt(bias2) / bias1);
+}
+
+void PaeAdamWR::Save(torch::serialize::OutputArchive* archive) const {
+  // Plain keys (not torch::optim's per-pointer ones), so the same state
+  // gives the same bytes in every run.
+  archive->write("adam_exp_avg", exp_avg_.cpu());
+  archive->write("adam_exp_avg_sq", exp_avg_sq_.cpu());
+}
+
+void PaeAdamWR::Load(torch::serialize::InputArchive* archive) {
+  torch::Tensor exp_avg, exp_avg_sq;
+  archive->read("adam_exp_avg", exp_avg);
+  archive->read("adam_exp_avg_sq", exp_avg_sq);
+  TORCH_CHECK(
+      exp_avg.sizes() == flat_.sizes() && exp_avg_sq.sizes() == flat_.sizes(),
+      "PaeAdamWR::Load: expected Adam state of shape ",
+      flat_.sizes(),
+      ", got ",
+      exp_avg.sizes());
+  exp_avg_ = exp_avg.to(flat_.device()).contiguous();
+  exp_avg_sq_ = exp_avg_sq.to(flat_.device()).contiguous();
+  // The model's load replaced the parameters' storage.
+  Flatten();
+}
+
+// ---------------------------------------------------------------- trainer
+
+PaeTrainer::PaeTrainer(PeriodicAutoencoder model,
+                       const PaeOptions& options,
+                       int64_t num_windows,
+                       uint64_t seed)
+    : model_(std::move(model)),
+      options_(options),
+      num_windows_(num_windows),
+      seed_(seed),
+      steps_per_epoch_(PaeStepsPerEpoch(num_windows, options.batch_size)),
+      total_steps_(PaeTotalSteps(options, num_windows)),
+      optimizer_(model_, options, num_windows) {}
+
 PaeSchedule PaeTrainer::Schedule() const {
   return PaeScheduleAt(options_, num_windows_, step_);
 }
@@ -170,38 +226,10 @@ std::vector<int64_t> PaeTrainer::BatchIndices() {
 }
 
 torch::Tensor PaeTrainer::TrainStep(const torch::Tensor& batch) {
-  TORCH_CHECK(batch.dim() == 3 && batch.size(0) > 0 &&
-                  batch.size(0) <= options_.batch_size,
-              "PaeTrainer::TrainStep: expected a batch of 1..",
-              options_.batch_size,
-              " windows [b, D, Tw], got ",
-              batch.sizes());
-  if (!IsFlat()) Flatten();
-  const PaeSchedule schedule = Schedule();
-  // No zeroing: with undefined grads, backward hands each parameter its
-  // freshly computed gradient instead of adding it to a zeroed one.
-  for (torch::Tensor& p : parameters_) p.mutable_grad().reset();
-  const PaeOutput out = model_->forward(batch);
-  torch::Tensor loss = torch::mse_loss(out.reconstruction, batch);
+  optimizer_.ZeroGrad();
+  torch::Tensor loss = PaeLoss(model_, batch, options_.batch_size);
   loss.backward();
-
-  torch::NoGradGuard no_grad;
-  grad_views_.clear();
-  for (const torch::Tensor& p : parameters_) {
-    TORCH_CHECK(p.grad().defined(), "PaeTrainer: a parameter got no gradient");
-    grad_views_.push_back(p.grad().reshape({-1}));
-  }
-  torch::cat_out(flat_grad_, grad_views_, 0);
-  const double k = static_cast<double>(step_ + 1);
-  const double bias1 = 1.0 - std::pow(kBeta1, k);
-  const double bias2 = 1.0 - std::pow(kBeta2, k);
-  exp_avg_.mul_(kBeta1).add_(flat_grad_, 1.0 - kBeta1);
-  exp_avg_sq_.mul_(kBeta2).addcmul_(flat_grad_, flat_grad_, 1.0 - kBeta2);
-  torch::sqrt_out(denom_, exp_avg_sq_).add_(kAdamEpsilon);
-  // The update does not read p, so decaying first is the reference's
-  // p·(1 − wd_t) − step exactly.
-  flat_.mul_(1.0 - schedule.weight_decay);
-  flat_.addcdiv_(exp_avg_, denom_, -schedule.lr * std::sqrt(bias2) / bias1);
+  optimizer_.Step(step_);
   ++step_;
   return loss.detach();
 }
@@ -211,10 +239,7 @@ void PaeTrainer::Save(const std::string& path) const {
   torch::serialize::OutputArchive model_archive;
   model_->save(model_archive);
   archive.write("model", model_archive);
-  // Plain keys (not torch::optim's per-pointer ones), so the same state
-  // gives the same bytes in every run.
-  archive.write("adam_exp_avg", exp_avg_.cpu());
-  archive.write("adam_exp_avg_sq", exp_avg_sq_.cpu());
+  optimizer_.Save(&archive);
   archive.write("step", c10::IValue(step_));
   archive.write("seed", c10::IValue(static_cast<int64_t>(seed_)));
   archive.write("num_windows", c10::IValue(num_windows_));
@@ -240,23 +265,10 @@ void PaeTrainer::Load(const std::string& path) {
         "checkpoint was trained on " + std::to_string(num_windows) +
             " windows, this run has " + std::to_string(num_windows_));
   }
-  torch::Tensor exp_avg, exp_avg_sq;
-  archive.read("adam_exp_avg", exp_avg);
-  archive.read("adam_exp_avg_sq", exp_avg_sq);
-  TORCH_CHECK(
-      exp_avg.sizes() == flat_.sizes() && exp_avg_sq.sizes() == flat_.sizes(),
-      "PaeTrainer::Load: ",
-      path,
-      ": expected Adam state of shape ",
-      flat_.sizes(),
-      ", got ",
-      exp_avg.sizes());
   torch::serialize::InputArchive model_archive;
   archive.read("model", model_archive);
   model_->load(model_archive);  // replaces the parameters' storage
-  exp_avg_ = exp_avg.to(flat_.device()).contiguous();
-  exp_avg_sq_ = exp_avg_sq.to(flat_.device()).contiguous();
-  Flatten();
+  optimizer_.Load(&archive);
   step_ = ReadInt(archive, "step");
   permutation_epoch_ = -1;
 }

@@ -15,22 +15,27 @@
 // with β 0.9/0.999 and ε 1e-8: the decay is multiplicative and not scaled
 // by lr. (torch::optim::Adam differs only in where ε sits, models.md §1.3.)
 //
-// Speed. The trainer moves every parameter of the model into one flat
-// buffer (the parameters become views of it) and gathers the gradients
+// Speed. The optimiser (PaeAdamWR) moves every parameter of the model into one
+// flat buffer (the parameters become views of it) and gathers the gradients
 // into a second one with one cat, so the decay and the whole Adam update
 // are a few ops over one tensor instead of a few per parameter.
 //
 // Determinism. Nothing in a step draws random numbers, and the batch order
-// of epoch e depends only on (seed, e), so a run resumed from Save() is bit
+// of epoch e depends only on (seed, e) (EpochPermutation, train_loop.h), so
+// a run resumed from a checkpoint is bit
 // for bit the uninterrupted run, at the same libtorch thread count (style.md
 // §8: intra-op reductions split by thread).
 
 #include <cstdint>
+#include <memory>
 #include <string>
 #include <vector>
 
+#include <torch/serialize/input-archive.h>
+#include <torch/serialize/output-archive.h>
 #include <torch/types.h>
 
+#include "stages/nn/train_loop.h"
 #include "stages/pae/torch/pae_model.h"
 
 namespace comand::torch_stages {
@@ -55,17 +60,60 @@ PaeSchedule PaeScheduleAt(const PaeOptions& options,
                           int64_t num_windows,
                           int64_t step);
 
-// The window order of epoch `epoch`: a permutation of 0..num_windows−1 from
-// a Fisher–Yates shuffle driven by std::mt19937_64(seed + epoch), each draw
-// j ∈ [0, i] taken by rejection sampling (unbiased and the same on every
-// standard library, unlike std::shuffle or std::uniform_int_distribution).
-std::vector<int64_t> EpochPermutation(int64_t num_windows,
-                                      uint64_t seed,
-                                      int64_t epoch);
+// The reconstruction loss of one batch [b, D, Tw] float32: the MSE of
+// model(batch) over all b·D·Tw elements, a 0-dim tensor with grad. Throws
+// c10::Error unless 1 <= b <= max_batch.
+torch::Tensor PaeLoss(PeriodicAutoencoder& model,
+                      const torch::Tensor& batch,
+                      int64_t max_batch);
 
-// Trains a PeriodicAutoencoder with the schedule above. The caller owns the
-// windows and gathers each batch from BatchIndices(); the trainer owns the
-// optimizer, the step counter and the shuffle.
+// The reference "AdamWR" step of the file comment as a TrainOptimizer
+// (stages/nn/train_loop.h), at the schedule PaeScheduleAt(options,
+// num_windows, step). The model's parameters become views into one flat
+// buffer (values unchanged); if something later replaces their storage
+// (to(), Module::load()), the next ZeroGrad() copies them back in.
+// ZeroGrad() resets the gradients to undefined, so backward hands each
+// parameter its fresh gradient instead of adding it to a zeroed one. Save()
+// writes "adam_exp_avg" and "adam_exp_avg_sq" ([P] float32, P = number of
+// parameter elements); Load() expects them of that shape (c10::Error
+// otherwise) and must follow the model's load.
+class PaeAdamWR : public TrainOptimizer {
+ public:
+  PaeAdamWR(PeriodicAutoencoder model,
+            const PaeOptions& options,
+            int64_t num_windows);
+  void ZeroGrad() override;
+  void Step(int64_t step) override;
+  void Save(torch::serialize::OutputArchive* archive) const override;
+  void Load(torch::serialize::InputArchive* archive) override;
+
+ private:
+  // Makes parameters_ views of flat_, keeping the current values (and the
+  // Adam state, moved to their device).
+  void Flatten();
+  // Whether parameters_ still alias flat_.
+  bool IsFlat() const;
+
+  PaeOptions options_;
+  int64_t num_windows_;
+  std::vector<torch::Tensor> parameters_;
+  torch::Tensor flat_;       // [P] all parameters, in model->parameters() order
+  torch::Tensor flat_grad_;  // [P] their gradients, gathered each step
+  std::vector<torch::Tensor> grad_views_;  // scratch: the grads, flattened
+  torch::Tensor exp_avg_;                  // [P] Adam m
+  torch::Tensor exp_avg_sq_;               // [P] Adam v
+  torch::Tensor denom_;                    // [P] scratch for sqrt(v) + eps
+};
+
+// The PAE's TrainLoopSpec::step_seeds: nothing in a step draws random
+// numbers, so libtorch's generator is left alone.
+StepSeeds PaeStepSeeds(int64_t step);
+
+// Steps a PeriodicAutoencoder by hand with the schedule above (benchmarks
+// and tests; the stage runs RunTrainLoop with PaeAdamWR, which computes the
+// same steps). The caller owns the windows and gathers each batch from
+// BatchIndices(); the trainer owns the optimizer, the step counter and the
+// shuffle.
 //
 //   PaeTrainer trainer(model, options, windows.size(0), seed);
 //   while (!trainer.Done()) {
@@ -129,19 +177,7 @@ class PaeTrainer {
   int64_t steps_per_epoch_;
   int64_t total_steps_;
   int64_t step_ = 0;
-  // Makes parameters_ views of flat_, keeping the current values (and the
-  // Adam state, moved to their device).
-  void Flatten();
-  // Whether parameters_ still alias flat_.
-  bool IsFlat() const;
-
-  std::vector<torch::Tensor> parameters_;
-  torch::Tensor flat_;       // [P] all parameters, in model->parameters() order
-  torch::Tensor flat_grad_;  // [P] their gradients, gathered each step
-  std::vector<torch::Tensor> grad_views_;  // scratch: the grads, flattened
-  torch::Tensor exp_avg_;                  // [P] Adam m
-  torch::Tensor exp_avg_sq_;               // [P] Adam v
-  torch::Tensor denom_;                    // [P] scratch for sqrt(v) + eps
+  PaeAdamWR optimizer_;
   int64_t permutation_epoch_ = -1;  // epoch of permutation_, −1: none yet
   std::vector<int64_t> permutation_;
 };
