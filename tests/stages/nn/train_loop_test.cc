@@ -157,7 +157,7 @@ TEST_F(TrainLoopTest, DropLastAndCheckpointCadence) {
   ToyProblem p(0);
   p.spec.epochs = 5;
   p.spec.drop_last = true;          // 20 div 6 = 3 steps per epoch
-  p.spec.checkpoint_min_steps = 5;  // epoch ends at 3, 6, 9, 12, 15
+  p.spec.checkpoint_min_steps = 5;  // epoch ends 3, 6, 9, 12, 15: 6, 12, 15
   std::vector<size_t> sizes;
   const auto loss = p.spec.train_loss;
   p.spec.train_loss = [&](const std::vector<int64_t>& idx,
@@ -170,8 +170,8 @@ TEST_F(TrainLoopTest, DropLastAndCheckpointCadence) {
   EXPECT_EQ(r.steps_per_epoch, 3);
   EXPECT_EQ(r.total_steps, 15);
   EXPECT_EQ(sizes, std::vector<size_t>(15, 6));
-  for (int64_t step : {3, 9, 12}) EXPECT_FALSE(exists(store.PathFor(step)));
-  for (int64_t step : {6, 15}) EXPECT_TRUE(exists(store.PathFor(step)));
+  for (int64_t step : {3, 9}) EXPECT_FALSE(exists(store.PathFor(step)));
+  for (int64_t step : {6, 12, 15}) EXPECT_TRUE(exists(store.PathFor(step)));
 }
 
 TEST_F(TrainLoopTest, UsesCustomSamplerAndSeeds) {
