@@ -13,5 +13,4 @@ comand_add_torch_library(NAME comand_eval_torch
     comand_text
     comand_nn
     comand_stage_evaluator
-    comand_stage_pae_torch
 )
