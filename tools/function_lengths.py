@@ -13,7 +13,8 @@ import re
 import sys
 from pathlib import Path
 
-SIG = re.compile(r'^\s{0,2}[A-Za-z_~][\w:<>,\s\*&~\[\]]*?\b([A-Za-z_~][\w:~]*)\s*\(.*')
+# The return type is optional: constructors have none.
+SIG = re.compile(r'^\s{0,2}(?:[A-Za-z_~][\w:<>,\s\*&~\[\]]*?\b)?([A-Za-z_~][\w:~]*)\s*\(.*')
 
 
 def strip(text):
@@ -57,9 +58,12 @@ def functions(path):
                 if not in_fn:
                     head = ' '.join(l.strip() for l in lines[max(0, i - 6):i + 1])
                     head = head[:head.rfind('{')] if '{' in head else head
+                    # Only the statement this brace opens: earlier lines' `==`
+                    # or ternaries must not read as a lambda or a signature.
+                    head = re.split(r'[;}]', head)[-1]
                     if re.search(r'\b(namespace|class|struct|enum|union)\b[^;()]*$', head) or head.rstrip().endswith('extern "C"'):
                         kind = 'ns'
-                    elif re.search(r'\)\s*(const)?\s*(override)?\s*(noexcept)?\s*(->\s*[\w:<>]+)?\s*(:.*)?$', head) and not re.search(r'=\s*\[?[^\]]*\]?\s*\([^)]*\)\s*$', head):
+                    elif re.search(r'\)\s*(const)?\s*(override)?\s*(noexcept)?\s*(->\s*[\w:<>]+)?\s*(:.*)?$', head) and not re.search(r'=\s*\[[^\]]*\]\s*(\([^)]*\))?\s*(mutable\s*)?(->\s*[\w:<>]+\s*)?$', head):
                         kind = 'fn'
                         j = i
                         while j > 0 and not SIG.match(lines[j]):

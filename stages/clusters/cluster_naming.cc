@@ -48,22 +48,26 @@ std::vector<Term> Terms(const std::string& tokens) {
 
 std::string Key(const Term& t) { return t.word + "/" + t.pos; }
 
-}  // namespace
+// Window counts of the terms of each cluster and overall, and cluster sizes.
+struct TermCounts {
+  std::vector<std::map<std::string, double>> in_cluster;  // term -> windows
+  std::map<std::string, double> overall;
+  std::vector<double> size;
+};
 
-std::vector<ClusterName> NameClusters(
+// Counts, per cluster, the windows whose captions contain each term.
+TermCounts CountTerms(
     const std::vector<int32_t>& assignment,
     int k,
     const std::vector<const std::vector<std::string>*>& window_captions) {
-  const size_t n = assignment.size();
-  std::vector<std::map<std::string, double>> in_cluster(
-      k);  // term -> windows containing it
-  std::map<std::string, double> overall;
-  std::vector<double> size(k, 0.0);
+  TermCounts counts;
+  counts.in_cluster.resize(k);
+  counts.size.assign(k, 0.0);
   // Terms of a motion's captions, computed once per distinct caption list.
   std::map<const std::vector<std::string>*, std::set<std::string>> cache;
-  for (size_t i = 0; i < n; ++i) {
+  for (size_t i = 0; i < assignment.size(); ++i) {
     const int c = assignment[i];
-    size[c] += 1;
+    counts.size[c] += 1;
     auto it = cache.find(window_captions[i]);
     if (it == cache.end()) {
       std::set<std::string> terms;
@@ -73,78 +77,102 @@ std::vector<ClusterName> NameClusters(
       it = cache.emplace(window_captions[i], std::move(terms)).first;
     }
     for (const std::string& t : it->second) {
-      in_cluster[c][t] += 1;
-      overall[t] += 1;
+      counts.in_cluster[c][t] += 1;
+      counts.overall[t] += 1;
     }
   }
+  return counts;
+}
+
+// Whether `term` ("word/POS") has part of speech `pos` ("/VERB").
+bool HasPos(const std::string& term, const char* pos) {
+  const size_t len = std::char_traits<char>::length(pos);
+  return term.size() > len && term.compare(term.size() - len, len, pos) == 0;
+}
+
+// The word of a "word/POS" term.
+std::string WordOf(const std::string& term) {
+  return term.substr(0, term.rfind('/'));
+}
+
+// Names non-empty cluster `c` of `n` windows: its verb (the best-scoring, else
+// the most frequent), a side and a body part when most members say so.
+ClusterName NameCluster(const TermCounts& counts, int c, size_t n) {
+  ClusterName out;
+  const std::map<std::string, double>& terms = counts.in_cluster[c];
+  const double size = counts.size[c];
+  std::vector<std::pair<double, std::string>> scored, verbs;
+  for (const auto& [term, count] : terms) {
+    const double pc = count / size,
+                 p = counts.overall.at(term) / static_cast<double>(n);
+    if (HasPos(term, "/VERB")) verbs.push_back({pc, term});
+    if (pc > p) scored.push_back({pc * std::log(pc / p), term});
+  }
+  // Best first; ties broken by the term so the order is deterministic.
+  auto by_score = [](const auto& a, const auto& b) {
+    return a.first != b.first ? a.first > b.first : a.second < b.second;
+  };
+  std::sort(scored.begin(), scored.end(), by_score);
+  std::sort(verbs.begin(), verbs.end(), by_score);
+  for (size_t i = 0; i < scored.size() && out.top_words.size() < 5; ++i) {
+    // "punch" as a VERB and as a NOUN counts once.
+    const std::string w = WordOf(scored[i].second);
+    if (std::find(out.top_words.begin(), out.top_words.end(), w) ==
+        out.top_words.end()) {
+      out.top_words.push_back(w);
+    }
+  }
+  std::string verb;
+  for (const auto& [score, term] : scored) {
+    if (HasPos(term, "/VERB")) {
+      verb = term;
+      break;
+    }
+  }
+  if (verb.empty() && !verbs.empty()) verb = verbs[0].second;
+  const double verb_share = verb.empty() ? 0.0 : terms.at(verb) / size;
+  out.mixed = verb_share < 0.5;
+  std::string name = verb.empty()
+                         ? (out.top_words.empty() ? "motion" : out.top_words[0])
+                         : WordOf(verb);
+  auto share = [&](const std::string& word) {
+    double best = 0;
+    for (const char* pos : {"/ADJ", "/ADV", "/NOUN"}) {
+      const auto it = terms.find(word + pos);
+      if (it != terms.end()) best = std::max(best, it->second / size);
+    }
+    return best;
+  };
+  const double left = share("left"), right = share("right");
+  if (left >= 0.5 && left >= 2 * right) name += " left";
+  if (right >= 0.5 && right >= 2 * left) name += " right";
+  for (const auto& [score, term] : scored) {
+    if (HasPos(term, "/NOUN") && kBodyParts.count(WordOf(term)) &&
+        terms.at(term) / size >= 0.5) {
+      name += " " + WordOf(term);
+      break;
+    }
+  }
+  out.name = name;
+  return out;
+}
+
+}  // namespace
+
+std::vector<ClusterName> NameClusters(
+    const std::vector<int32_t>& assignment,
+    int k,
+    const std::vector<const std::vector<std::string>*>& window_captions) {
+  const TermCounts counts = CountTerms(assignment, k, window_captions);
   std::vector<ClusterName> names(k);
   std::map<std::string, int> seen;
   for (int c = 0; c < k; ++c) {
     ClusterName& out = names[c];
-    if (size[c] == 0) {
+    if (counts.size[c] == 0) {
       out.name = "empty";
       out.mixed = true;
     } else {
-      std::vector<std::pair<double, std::string>> scored, verbs;
-      for (const auto& [term, count] : in_cluster[c]) {
-        const double pc = count / size[c],
-                     p = overall[term] / static_cast<double>(n);
-        if (term.size() > 5 && term.compare(term.size() - 5, 5, "/VERB") == 0)
-          verbs.push_back({pc, term});
-        if (pc > p) scored.push_back({pc * std::log(pc / p), term});
-      }
-      // Best first; ties broken by the term so the order is deterministic.
-      auto by_score = [](const auto& a, const auto& b) {
-        return a.first != b.first ? a.first > b.first : a.second < b.second;
-      };
-      std::sort(scored.begin(), scored.end(), by_score);
-      std::sort(verbs.begin(), verbs.end(), by_score);
-      auto word_of = [](const std::string& term) {
-        return term.substr(0, term.rfind('/'));
-      };
-      for (size_t i = 0; i < scored.size() && out.top_words.size() < 5; ++i) {
-        // "punch" as a VERB and as a NOUN counts once.
-        const std::string w = word_of(scored[i].second);
-        if (std::find(out.top_words.begin(), out.top_words.end(), w) ==
-            out.top_words.end()) {
-          out.top_words.push_back(w);
-        }
-      }
-      std::string verb;
-      for (const auto& [score, term] : scored) {
-        if (term.size() > 5 && term.compare(term.size() - 5, 5, "/VERB") == 0) {
-          verb = term;
-          break;
-        }
-      }
-      if (verb.empty() && !verbs.empty()) verb = verbs[0].second;
-      const double verb_share =
-          verb.empty() ? 0.0 : in_cluster[c][verb] / size[c];
-      out.mixed = verb_share < 0.5;
-      std::string name =
-          verb.empty() ? (out.top_words.empty() ? "motion" : out.top_words[0])
-                       : word_of(verb);
-      auto share = [&](const std::string& word) {
-        double best = 0;
-        for (const char* pos : {"/ADJ", "/ADV", "/NOUN"}) {
-          const auto it = in_cluster[c].find(word + pos);
-          if (it != in_cluster[c].end())
-            best = std::max(best, it->second / size[c]);
-        }
-        return best;
-      };
-      const double left = share("left"), right = share("right");
-      if (left >= 0.5 && left >= 2 * right) name += " left";
-      if (right >= 0.5 && right >= 2 * left) name += " right";
-      for (const auto& [score, term] : scored) {
-        if (term.size() > 5 && term.compare(term.size() - 5, 5, "/NOUN") == 0 &&
-            kBodyParts.count(word_of(term)) &&
-            in_cluster[c][term] / size[c] >= 0.5) {
-          name += " " + word_of(term);
-          break;
-        }
-      }
-      out.name = name;
+      out = NameCluster(counts, c, assignment.size());
     }
     const int count = ++seen[out.name];
     if (count > 1) out.name += "-" + std::to_string(count);

@@ -270,100 +270,130 @@ class ClustersStage : public Stage {
   int window_length_;
 };
 
-StageReport ClustersStage::Run(const RunContext& ctx) {
-  const stages::MotionStore store =
-      stages::ReadMotionStore((ctx.InputDir("ingest") / "motions.h5").string());
-  const std::string latents_path =
-      (ctx.InputDir("latents") / "latents.h5").string();
-  const Latents l = ReadLatents(latents_path);
-  const std::string subset =
-      options_.subset != "auto"
-          ? options_.subset
-          : (store.source == "humanml3d" ? "paper_2to4s" : "all");
+// The rows of `l` that subset `subset` keeps: all, or the 2–4 s motions.
+std::vector<int64_t> SubsetRows(const stages::MotionStore& store,
+                                const Latents& l,
+                                const std::string& subset) {
   std::vector<int64_t> rows;
   for (int64_t i = 0; i < l.afb.rows(); ++i) {
     const int64_t frames = store.motions[l.motion[i]].features.rows();
     if (subset == "all" || (frames >= 40 && frames <= 80)) rows.push_back(i);
   }
-  if (static_cast<int64_t>(rows.size()) <= options_.kmeans.k) {
-    throw InputError(latents_path,
-                     "clusters.k",
-                     std::to_string(rows.size()) + " windows for k = " +
-                         std::to_string(options_.kmeans.k));
-  }
-  const int64_t n = static_cast<int64_t>(rows.size());
-  std::vector<int32_t> content(n), verb(n);
-  std::vector<const std::vector<std::string>*> captions(n);
+  return rows;
+}
+
+// The caption tokens of each motion of `store`.
+std::vector<std::vector<std::string>> MotionTokens(
+    const stages::MotionStore& store) {
   std::vector<std::vector<std::string>> motion_tokens(store.motions.size());
   for (size_t m = 0; m < store.motions.size(); ++m) {
     for (const auto& c : store.motions[m].captions)
       motion_tokens[m].push_back(c.tokens);
   }
+  return motion_tokens;
+}
+
+// The labels and captions of each clustered window.
+struct WindowLabels {
+  std::vector<int32_t> content, verb;
+  std::vector<const std::vector<std::string>*> captions;  // into MotionTokens
+};
+
+// Labels of latent rows `rows`; captions point into `motion_tokens`.
+WindowLabels LabelWindows(
+    const stages::MotionStore& store,
+    const Latents& l,
+    const std::vector<int64_t>& rows,
+    const std::vector<std::vector<std::string>>& motion_tokens) {
+  const int64_t n = static_cast<int64_t>(rows.size());
+  WindowLabels w;
+  w.content.resize(n);
+  w.verb.resize(n);
+  w.captions.resize(n);
   for (int64_t i = 0; i < n; ++i) {
     const auto& m = store.motions[l.motion[rows[i]]];
-    content[i] = m.content;
-    verb[i] = m.verb;
-    captions[i] = &motion_tokens[l.motion[rows[i]]];
+    w.content[i] = m.content;
+    w.verb[i] = m.verb;
+    w.captions[i] = &motion_tokens[l.motion[rows[i]]];
   }
+  return w;
+}
 
-  RowMatrixXf x = Features(options_.features, store, l, rows, window_length_);
-  Standardise(&x);
-  LOG(INFO) << "clusters: k-means k=" << options_.kmeans.k << " on " << n
-            << " windows x " << x.cols() << " (" << options_.features
-            << ", subset " << subset << ")";
-  const KMeansResult km = Cluster(x);
-  const std::vector<ClusterName> names =
-      NameClusters(km.assignment, options_.kmeans.k, captions);
-  const Scores quality = Score(km.assignment, content);
-  const Scores verb_quality = Score(km.assignment, verb);
-
+// The ablation rows: the clustering quality of each feature kind, `quality`
+// for the configured one, `cluster` (k-means) for the others.
+template <typename ClusterFn>
+Json AblationRows(const ClustersOptions& options,
+                  const Scores& quality,
+                  const stages::MotionStore& store,
+                  const Latents& l,
+                  const std::vector<int64_t>& rows,
+                  int window_length,
+                  const std::vector<int32_t>& content,
+                  const ClusterFn& cluster) {
   Json ablation = Json::array();
-  if (options_.ablation) {
-    for (const char* kind : {"afb", "afb_phase", "pca_raw", "mean_std"}) {
-      Scores s = quality;
-      if (kind != options_.features) {
-        RowMatrixXf f = Features(kind, store, l, rows, window_length_);
-        Standardise(&f);
-        s = Score(Cluster(f).assignment, content);
-      }
-      Json row = ScoresJson(s);
-      row["features"] = kind;
-      ablation.push_back(row);
+  if (!options.ablation) return ablation;
+  for (const char* kind : {"afb", "afb_phase", "pca_raw", "mean_std"}) {
+    Scores s = quality;
+    if (kind != options.features) {
+      RowMatrixXf f = Features(kind, store, l, rows, window_length);
+      Standardise(&f);
+      s = Score(cluster(f).assignment, content);
     }
+    Json row = ScoresJson(s);
+    row["features"] = kind;
+    ablation.push_back(row);
   }
+  return ablation;
+}
 
+// t-SNE of the features and its plots (by cluster, by content label).
+RowMatrixXf WriteTsne(const RunContext& ctx,
+                      const ClustersOptions& options,
+                      uint64_t seed,
+                      int threads,
+                      const RowMatrixXf& x,
+                      const KMeansResult& km,
+                      const std::vector<ClusterName>& names,
+                      const stages::MotionStore& store,
+                      const std::vector<int32_t>& content,
+                      StageReport* report) {
+  const int64_t n = x.rows();
   tsne::TsneOptions t;
-  t.perplexity = std::min(options_.perplexity, (n - 1) / 3.0);
-  t.iterations = options_.tsne_iterations;
-  t.seed = seed_;
-  t.threads = threads_;
+  t.perplexity = std::min(options.perplexity, (n - 1) / 3.0);
+  t.iterations = options.tsne_iterations;
+  t.seed = seed;
+  t.threads = threads;
   const RowMatrixXf xy = tsne::Tsne(x, t);
   std::vector<int> group(km.assignment.begin(), km.assignment.end());
   std::vector<std::string> legend;
-  for (int c = 0; c < options_.kmeans.k; ++c)
+  for (int c = 0; c < options.kmeans.k; ++c)
     legend.push_back(std::to_string(c) + " " + names[c].name);
   tsne::WriteScatterPng((ctx.stage_dir / "tsne.png").string(),
                         xy,
                         group,
                         legend,
-                        "t-SNE of " + options_.features +
+                        "t-SNE of " + options.features +
                             " latents, coloured by cluster (k = " +
-                            std::to_string(options_.kmeans.k) + ")");
-  StageReport report;
-  report.outputs = {"clusters.h5", "report.json", "report.md", "tsne.png"};
+                            std::to_string(options.kmeans.k) + ")");
   if (!store.content_names.empty()) {
     std::vector<int> label_group(content.begin(), content.end());
-    tsne::WriteScatterPng((ctx.stage_dir / "tsne_labels.png").string(),
-                          xy,
-                          label_group,
-                          store.content_names,
-                          "t-SNE of " + options_.features +
-                              " latents, coloured by content label");
-    report.outputs.push_back("tsne_labels.png");
+    tsne::WriteScatterPng(
+        (ctx.stage_dir / "tsne_labels.png").string(),
+        xy,
+        label_group,
+        store.content_names,
+        "t-SNE of " + options.features + " latents, coloured by content label");
+    report->outputs.push_back("tsne_labels.png");
   }
+  return xy;
+}
 
-  WriteSamples(ctx, store, l, rows, x, km, names, window_length_, &report);
-
+// clusters.h5: the assignment, features, centroids, latent rows and t-SNE.
+void WriteClustersH5(const RunContext& ctx,
+                     const KMeansResult& km,
+                     const RowMatrixXf& x,
+                     const std::vector<int64_t>& rows,
+                     const RowMatrixXf& xy) {
   Hdf5Writer w((ctx.stage_dir / "clusters.h5").string());
   w.WriteVector("/assignment", km.assignment);
   w.WriteMatrix("/features", x);
@@ -372,37 +402,62 @@ StageReport ClustersStage::Run(const RunContext& ctx) {
   w.WriteVector("/window_index", window_index);
   w.WriteMatrix("/tsne", xy);
   w.Commit();
+}
 
+// Members of each of the k clusters.
+std::vector<int64_t> ClusterSizes(const std::vector<int32_t>& assignment,
+                                  int k) {
+  std::vector<int64_t> sizes(k, 0);
+  for (int32_t a : assignment) ++sizes[a];
+  return sizes;
+}
+
+// report.json: the clusters, their names and the clustering quality.
+Json ReportJson(const ClustersOptions& options,
+                const std::string& subset,
+                const KMeansResult& km,
+                const std::vector<ClusterName>& names,
+                const std::vector<int64_t>& sizes,
+                const Json& ablation,
+                const Scores& quality,
+                const Scores& verb_quality,
+                const std::string& source) {
   Json clusters = Json::array();
-  std::vector<int64_t> sizes(options_.kmeans.k, 0);
-  for (int32_t a : km.assignment) ++sizes[a];
-  for (int c = 0; c < options_.kmeans.k; ++c) {
+  for (int c = 0; c < options.kmeans.k; ++c) {
     clusters.push_back({{"id", c},
                         {"size", sizes[c]},
                         {"name", names[c].name},
                         {"top_words", names[c].top_words},
                         {"mixed", names[c].mixed}});
   }
-  Json j = {{"k", options_.kmeans.k},
-            {"n_windows", n},
+  Json j = {{"k", options.kmeans.k},
+            {"n_windows", int64_t(km.assignment.size())},
             {"inertia", km.inertia},
-            {"features", options_.features},
+            {"features", options.features},
             {"subset", subset},
             {"clusters", clusters},
             {"ablation", ablation}};
   if (!std::isnan(quality.nmi)) {
-    j["label"] = store.source == "synthetic" ? "action" : "content";
+    j["label"] = source == "synthetic" ? "action" : "content";
     j.update(ScoresJson(quality));
   }
   if (!std::isnan(verb_quality.nmi)) j["nmi_verb"] = verb_quality.nmi;
-  WriteJson((ctx.stage_dir / "report.json").string(), j);
+  return j;
+}
 
+// report.md (Table 1): the clusters and the ablation, from report.json `j`.
+std::string ReportMarkdown(const ClustersOptions& options,
+                           const std::vector<ClusterName>& names,
+                           const std::vector<int64_t>& sizes,
+                           const Json& j) {
+  const Json& ablation = j["ablation"];
   std::ostringstream md;
-  md << "# Action clusters (k = " << options_.kmeans.k << ", " << n
-     << " windows, " << options_.features << ")\n\n"
+  md << "# Action clusters (k = " << options.kmeans.k << ", "
+     << j["n_windows"].get<int64_t>() << " windows, " << options.features
+     << ")\n\n"
      << "| id | name | size | top words | mixed |\n| --- | --- | --- | --- | "
         "--- |\n";
-  for (int c = 0; c < options_.kmeans.k; ++c) {
+  for (int c = 0; c < options.kmeans.k; ++c) {
     std::string words;
     for (const auto& wd : names[c].top_words)
       words += (words.empty() ? "" : ", ") + wd;
@@ -425,7 +480,80 @@ StageReport ClustersStage::Run(const RunContext& ctx) {
          << " | " << f(a["ari"]) << " | " << f(a["purity"]) << " |\n";
     }
   }
-  WriteFileAtomic((ctx.stage_dir / "report.md").string(), md.str());
+  return md.str();
+}
+
+StageReport ClustersStage::Run(const RunContext& ctx) {
+  const stages::MotionStore store =
+      stages::ReadMotionStore((ctx.InputDir("ingest") / "motions.h5").string());
+  const std::string latents_path =
+      (ctx.InputDir("latents") / "latents.h5").string();
+  const Latents l = ReadLatents(latents_path);
+  const std::string subset =
+      options_.subset != "auto"
+          ? options_.subset
+          : (store.source == "humanml3d" ? "paper_2to4s" : "all");
+  const std::vector<int64_t> rows = SubsetRows(store, l, subset);
+  if (static_cast<int64_t>(rows.size()) <= options_.kmeans.k) {
+    throw InputError(latents_path,
+                     "clusters.k",
+                     std::to_string(rows.size()) + " windows for k = " +
+                         std::to_string(options_.kmeans.k));
+  }
+  const int64_t n = static_cast<int64_t>(rows.size());
+  const std::vector<std::vector<std::string>> motion_tokens =
+      MotionTokens(store);
+  const WindowLabels labels = LabelWindows(store, l, rows, motion_tokens);
+
+  RowMatrixXf x = Features(options_.features, store, l, rows, window_length_);
+  Standardise(&x);
+  LOG(INFO) << "clusters: k-means k=" << options_.kmeans.k << " on " << n
+            << " windows x " << x.cols() << " (" << options_.features
+            << ", subset " << subset << ")";
+  const KMeansResult km = Cluster(x);
+  const std::vector<ClusterName> names =
+      NameClusters(km.assignment, options_.kmeans.k, labels.captions);
+  const Scores quality = Score(km.assignment, labels.content);
+  const Scores verb_quality = Score(km.assignment, labels.verb);
+  const Json ablation =
+      AblationRows(options_,
+                   quality,
+                   store,
+                   l,
+                   rows,
+                   window_length_,
+                   labels.content,
+                   [this](const RowMatrixXf& f) { return Cluster(f); });
+
+  StageReport report;
+  report.outputs = {"clusters.h5", "report.json", "report.md", "tsne.png"};
+  const RowMatrixXf xy = WriteTsne(ctx,
+                                   options_,
+                                   seed_,
+                                   threads_,
+                                   x,
+                                   km,
+                                   names,
+                                   store,
+                                   labels.content,
+                                   &report);
+  WriteSamples(ctx, store, l, rows, x, km, names, window_length_, &report);
+  WriteClustersH5(ctx, km, x, rows, xy);
+
+  const std::vector<int64_t> sizes =
+      ClusterSizes(km.assignment, options_.kmeans.k);
+  const Json j = ReportJson(options_,
+                            subset,
+                            km,
+                            names,
+                            sizes,
+                            ablation,
+                            quality,
+                            verb_quality,
+                            store.source);
+  WriteJson((ctx.stage_dir / "report.json").string(), j);
+  WriteFileAtomic((ctx.stage_dir / "report.md").string(),
+                  ReportMarkdown(options_, names, sizes, j));
 
   report.num_items = n;
   report.summary = {

@@ -5,7 +5,8 @@
 #include <map>
 
 #include <glog/logging.h>
-#include <torch/torch.h>
+#include <torch/types.h>
+#include <torch/utils.h>
 
 #include "eval/metrics.h"
 #include "eval/protocol.h"
@@ -202,30 +203,29 @@ std::vector<MotionCrop> GeneratedCrops(const EvalData& data,
   return crops;
 }
 
-}  // namespace
-
-StageReport RunEvaluateStage(const RunContext& ctx) {
-  const evaluate::EvaluateOptions options =
-      evaluate::ReadEvaluateOptions(ctx.config->Section("evaluate"));
-  const torch::Device device =
-      torch_stages::ParseDevice(ctx.config_path, ctx.device);
-
-  const std::string store_path =
-      (ctx.InputDir("ingest") / "motions.h5").string();
-  const stages::MotionStore store = stages::ReadMotionStore(store_path);
-  const std::string weights_path =
-      (ctx.InputDir("evaluator") / "weights.h5").string();
-  WeightsExtras extras;
-  Evaluator model = LoadEvaluatorWeights(weights_path, &extras);
+// The evaluator network on `device` in eval mode, and its extras.
+Evaluator LoadEvaluator(const std::string& weights_path,
+                        torch::Device device,
+                        WeightsExtras* extras) {
+  Evaluator model = LoadEvaluatorWeights(weights_path, extras);
   model->to(device);
   model->eval();
-  if (extras.words.empty())
+  if (extras->words.empty())
     throw InputError(weights_path, "/words", "the evaluator has no word table");
+  return model;
+}
 
+// The test items of `store`, the evaluator's normalisation (its own, else the
+// store's) and each item's captions as the text encoder reads them.
+EvalData BuildEvalData(const stages::MotionStore& store,
+                       const std::string& store_path,
+                       const std::string& weights_path,
+                       const Evaluator& model,
+                       const WeightsExtras& extras,
+                       int64_t* dropped) {
   EvalData data;
   data.store = &store;
-  int64_t dropped = 0;
-  data.items = evaluate::BuildTestItems(store, stages::Split::kTest, &dropped);
+  data.items = evaluate::BuildTestItems(store, stages::Split::kTest, dropped);
   const int64_t dim = model->sizes.dim_pose;
   if (dim != 263)
     throw InputError(weights_path,
@@ -251,6 +251,185 @@ StageReport RunEvaluateStage(const RunContext& ctx) {
     }
     data.texts.push_back(std::move(texts));
   }
+  return data;
+}
+
+// The multimodality set of comand_matched: its stochastic draws embedded
+// once, `groups` captions of `repeats` draws each (none: groups = 0).
+struct MultimodalSet {
+  RowMatrixXf embeddings;
+  int64_t groups = 0, repeats = 0;
+};
+
+// Embeds the cache's multimodality variant, if it has one.
+MultimodalSet EmbedMultimodal(const generate::GenerationCache& cache,
+                              const std::string& cache_path,
+                              Embedder* embed) {
+  MultimodalSet set;
+  if (!cache.variants.count(generate::kVariantMultimodal)) return set;
+  const generate::CacheVariant& mm =
+      cache.variants.at(generate::kVariantMultimodal);
+  std::map<std::pair<std::string, int>, std::vector<int64_t>> groups;
+  for (size_t k = 0; k < mm.keys.size(); ++k)
+    groups[{mm.keys[k].caption, mm.keys[k].length}].push_back(k);
+  std::vector<MotionCrop> crops;
+  for (const auto& [group, members] : groups) {
+    if (set.repeats == 0) set.repeats = static_cast<int64_t>(members.size());
+    if (static_cast<int64_t>(members.size()) != set.repeats)
+      throw InputError(cache_path,
+                       generate::kVariantMultimodal,
+                       "caption \"" + group.first + "\" has " +
+                           std::to_string(members.size()) + " draws, not " +
+                           std::to_string(set.repeats));
+    for (int64_t k : members)
+      crops.push_back({&mm.rows[k], 0, static_cast<int>(mm.rows[k].rows())});
+  }
+  set.groups = static_cast<int64_t>(groups.size());
+  set.embeddings = embed->Motions(crops);
+  return set;
+}
+
+// Per-replication values of every row: the real motions, each method and
+// the multimodality of comand_matched.
+struct Replications {
+  RowValues real;
+  std::map<std::string, RowValues> rows;
+  std::vector<double> multimodality;
+};
+
+// Scores replication `r` of every row into `out`.
+void ScoreReplication(int r,
+                      const RunContext& ctx,
+                      const evaluate::EvaluateOptions& options,
+                      const EvalData& data,
+                      const eval::ProtocolSettings& protocol,
+                      const generate::GenerationCache& cache,
+                      const std::string& cache_path,
+                      const std::vector<std::string>& methods,
+                      const MultimodalSet& mm,
+                      Embedder* embed,
+                      Replications* out) {
+  std::vector<ItemDraw> a = evaluate::DrawPass(
+      data.items, static_cast<int>(options.crops_per_item), ctx.seed, r, 0);
+  std::vector<ItemDraw> b = evaluate::DrawPass(
+      data.items, static_cast<int>(options.crops_per_item), ctx.seed, r, 1);
+  a.resize(protocol.n_evaluated);
+  b.resize(protocol.n_evaluated);
+  // A draw's caption indexes its motion's captions, as data.texts does.
+  std::vector<TextInput> texts;
+  for (const ItemDraw& d : a) texts.push_back(data.texts[d.item][d.caption]);
+  const RowMatrixXf text_a = embed->Texts(texts);
+  const eval::Gaussian gt = eval::FitGaussian<float>(
+      embed->Motions(RealCrops(data, b)), ctx.num_threads);
+  // Diversity pairs from numpy's legacy generator seeded per replication
+  // (the same pairs for every row of a replication).
+  const uint32_t diversity_seed =
+      static_cast<uint32_t>((ctx.seed + 1000003ull * (r + 1)) & 0xffffffffu);
+  ScoreRow(text_a,
+           embed->Motions(RealCrops(data, a)),
+           gt,
+           protocol,
+           diversity_seed,
+           ctx.num_threads,
+           &out->real);
+  for (const std::string& name : methods) {
+    ScoreRow(text_a,
+             embed->Motions(GeneratedCrops(
+                 data, a, cache.variants.at(name), cache_path, name)),
+             gt,
+             protocol,
+             diversity_seed,
+             ctx.num_threads,
+             &out->rows[name]);
+  }
+  if (mm.groups > 0) {
+    eval::LegacyRandomState mm_rng(diversity_seed ^ 0x5a5a5a5au);
+    out->multimodality.push_back(eval::MultiModality<float>(
+        mm.embeddings,
+        mm.repeats,
+        std::min<int64_t>(protocol.mm_num_times, mm.repeats - 1),
+        &mm_rng));
+  }
+}
+
+// metrics.json: the protocol and each row's summary, multimodality included.
+Json MetricsJson(const eval::ProtocolSettings& protocol,
+                 const std::vector<std::string>& methods,
+                 const Replications& reps,
+                 const MultimodalSet& mm) {
+  Json metrics;
+  metrics["replications"] = protocol.replications;
+  metrics["protocol"] = protocol.ToJson();
+  metrics["real"] = reps.real.Summary();
+  for (const std::string& name : methods) {
+    // A row without replications summarises nothing, as before.
+    const auto it = reps.rows.find(name);
+    Json row = (it != reps.rows.end() ? it->second : RowValues()).Summary();
+    if (name == generate::kVariantMatched && !reps.multimodality.empty()) {
+      const eval::MeanInterval m = eval::MeanAndInterval(reps.multimodality);
+      row["multimodality"] = m.mean;
+      row["multimodality_ci"] = m.ci;
+      row["multimodality_set"] = {{"texts", mm.groups},
+                                  {"repeats", mm.repeats}};
+      row["per_replication"]["multimodality"] = reps.multimodality;
+    } else if (name == generate::kVariantPlain) {
+      // A deterministic generator: every repeat is the same motion.
+      row["multimodality"] = 0.0;
+      row["multimodality_ci"] = 0.0;
+      row["deterministic"] = true;
+    } else {
+      // generate.multimodality was off: no stochastic draws to measure.
+      row["multimodality"] = 0.0;
+      row["multimodality_ci"] = 0.0;
+      row["multimodality_measured"] = false;
+    }
+    metrics[name] = row;
+  }
+  return metrics;
+}
+
+// The stage's summary: the real row and each multi-action setting's
+// segment accuracies.
+Json StageSummary(const EvalData& data,
+                  const eval::ProtocolSettings& protocol,
+                  const Json& metrics,
+                  const Json& multiaction) {
+  const Json& rp = metrics["real"]["r_precision"];
+  Json summary = {{"test_items", data.items.size()},
+                  {"pool", protocol.pool},
+                  {"real_r_precision_top3", rp[2]},
+                  {"real_fid", metrics["real"]["fid"]},
+                  {"real_diversity", metrics["real"]["diversity"]},
+                  {"real_matching_score", metrics["real"]["matching_score"]}};
+  for (const Json& row : multiaction["settings"]) {
+    const std::string n =
+        std::to_string(row["actions_per_sequence"].get<int>());
+    summary["multiaction_" + n + "_comand_segment_accuracy"] =
+        row["comand"]["segment_accuracy"];
+    summary["multiaction_" + n + "_crossfade_segment_accuracy"] =
+        row["crossfade"]["segment_accuracy"];
+  }
+  return summary;
+}
+
+}  // namespace
+
+StageReport RunEvaluateStage(const RunContext& ctx) {
+  const evaluate::EvaluateOptions options =
+      evaluate::ReadEvaluateOptions(ctx.config->Section("evaluate"));
+  const torch::Device device =
+      torch_stages::ParseDevice(ctx.config_path, ctx.device);
+
+  const std::string store_path =
+      (ctx.InputDir("ingest") / "motions.h5").string();
+  const stages::MotionStore store = stages::ReadMotionStore(store_path);
+  const std::string weights_path =
+      (ctx.InputDir("evaluator") / "weights.h5").string();
+  WeightsExtras extras;
+  Evaluator model = LoadEvaluator(weights_path, device, &extras);
+  int64_t dropped = 0;
+  const EvalData data =
+      BuildEvalData(store, store_path, weights_path, model, extras, &dropped);
 
   const eval::ProtocolSettings protocol =
       eval::ComputeProtocolSettings(static_cast<int64_t>(data.items.size()),
@@ -271,109 +450,29 @@ StageReport RunEvaluateStage(const RunContext& ctx) {
   std::vector<std::string> methods;
   for (const char* name : {generate::kVariantPlain, generate::kVariantMatched})
     if (cache.variants.count(name)) methods.push_back(name);
-  std::map<std::string, RowValues> rows;
-
   // Multimodality of comand_matched: the stochastic draws, embedded once;
   // each replication redraws only the pairs (evaluation.md §11.1).
-  RowMatrixXf mm_embeddings;
-  int64_t mm_groups = 0, mm_repeats = 0;
-  if (cache.variants.count(generate::kVariantMultimodal)) {
-    const generate::CacheVariant& mm =
-        cache.variants.at(generate::kVariantMultimodal);
-    std::map<std::pair<std::string, int>, std::vector<int64_t>> groups;
-    for (size_t k = 0; k < mm.keys.size(); ++k)
-      groups[{mm.keys[k].caption, mm.keys[k].length}].push_back(k);
-    std::vector<MotionCrop> crops;
-    for (const auto& [group, members] : groups) {
-      if (mm_repeats == 0) mm_repeats = static_cast<int64_t>(members.size());
-      if (static_cast<int64_t>(members.size()) != mm_repeats)
-        throw InputError(cache_path,
-                         generate::kVariantMultimodal,
-                         "caption \"" + group.first + "\" has " +
-                             std::to_string(members.size()) + " draws, not " +
-                             std::to_string(mm_repeats));
-      for (int64_t k : members)
-        crops.push_back({&mm.rows[k], 0, static_cast<int>(mm.rows[k].rows())});
-    }
-    mm_groups = static_cast<int64_t>(groups.size());
-    mm_embeddings = embed.Motions(crops);
-  }
-  std::vector<double> multimodality;
+  const MultimodalSet mm = EmbedMultimodal(cache, cache_path, &embed);
 
-  RowValues real;
+  Replications reps;
   Progress progress("evaluate replications", protocol.replications);
   for (int r = 0; r < protocol.replications; ++r) {
-    std::vector<ItemDraw> a = evaluate::DrawPass(
-        data.items, static_cast<int>(options.crops_per_item), ctx.seed, r, 0);
-    std::vector<ItemDraw> b = evaluate::DrawPass(
-        data.items, static_cast<int>(options.crops_per_item), ctx.seed, r, 1);
-    a.resize(protocol.n_evaluated);
-    b.resize(protocol.n_evaluated);
-    // A draw's caption indexes its motion's captions, as data.texts does.
-    std::vector<TextInput> texts;
-    for (const ItemDraw& d : a) texts.push_back(data.texts[d.item][d.caption]);
-    const RowMatrixXf text_a = embed.Texts(texts);
-    const eval::Gaussian gt = eval::FitGaussian<float>(
-        embed.Motions(RealCrops(data, b)), ctx.num_threads);
-    // Diversity pairs from numpy's legacy generator seeded per replication
-    // (the same pairs for every row of a replication).
-    const uint32_t diversity_seed =
-        static_cast<uint32_t>((ctx.seed + 1000003ull * (r + 1)) & 0xffffffffu);
-    ScoreRow(text_a,
-             embed.Motions(RealCrops(data, a)),
-             gt,
-             protocol,
-             diversity_seed,
-             ctx.num_threads,
-             &real);
-    for (const std::string& name : methods) {
-      ScoreRow(text_a,
-               embed.Motions(GeneratedCrops(
-                   data, a, cache.variants.at(name), cache_path, name)),
-               gt,
-               protocol,
-               diversity_seed,
-               ctx.num_threads,
-               &rows[name]);
-    }
-    if (mm_groups > 0) {
-      eval::LegacyRandomState mm_rng(diversity_seed ^ 0x5a5a5a5au);
-      multimodality.push_back(eval::MultiModality<float>(
-          mm_embeddings,
-          mm_repeats,
-          std::min<int64_t>(protocol.mm_num_times, mm_repeats - 1),
-          &mm_rng));
-    }
+    ScoreReplication(r,
+                     ctx,
+                     options,
+                     data,
+                     protocol,
+                     cache,
+                     cache_path,
+                     methods,
+                     mm,
+                     &embed,
+                     &reps);
     progress.Advance(1);
   }
   progress.Finish();
 
-  Json metrics;
-  metrics["replications"] = protocol.replications;
-  metrics["protocol"] = protocol.ToJson();
-  metrics["real"] = real.Summary();
-  for (const std::string& name : methods) {
-    Json row = rows[name].Summary();
-    if (name == generate::kVariantMatched && !multimodality.empty()) {
-      const eval::MeanInterval mm = eval::MeanAndInterval(multimodality);
-      row["multimodality"] = mm.mean;
-      row["multimodality_ci"] = mm.ci;
-      row["multimodality_set"] = {{"texts", mm_groups},
-                                  {"repeats", mm_repeats}};
-      row["per_replication"]["multimodality"] = multimodality;
-    } else if (name == generate::kVariantPlain) {
-      // A deterministic generator: every repeat is the same motion.
-      row["multimodality"] = 0.0;
-      row["multimodality_ci"] = 0.0;
-      row["deterministic"] = true;
-    } else {
-      // generate.multimodality was off: no stochastic draws to measure.
-      row["multimodality"] = 0.0;
-      row["multimodality_ci"] = 0.0;
-      row["multimodality_measured"] = false;
-    }
-    metrics[name] = row;
-  }
+  Json metrics = MetricsJson(protocol, methods, reps, mm);
   metrics["evaluator"] = {{"weights", extras.source},
                           {"embedding_size", model->sizes.embedding_size},
                           {"dim_word", model->sizes.dim_word}};
@@ -389,21 +488,7 @@ StageReport RunEvaluateStage(const RunContext& ctx) {
   report.num_skipped = dropped;
   report.outputs = {
       "metrics.json", "table3.md", "multiaction.json", "multiaction.md"};
-  const Json& rp = metrics["real"]["r_precision"];
-  report.summary = {{"test_items", data.items.size()},
-                    {"pool", protocol.pool},
-                    {"real_r_precision_top3", rp[2]},
-                    {"real_fid", metrics["real"]["fid"]},
-                    {"real_diversity", metrics["real"]["diversity"]},
-                    {"real_matching_score", metrics["real"]["matching_score"]}};
-  for (const Json& row : multiaction["settings"]) {
-    const std::string n =
-        std::to_string(row["actions_per_sequence"].get<int>());
-    report.summary["multiaction_" + n + "_comand_segment_accuracy"] =
-        row["comand"]["segment_accuracy"];
-    report.summary["multiaction_" + n + "_crossfade_segment_accuracy"] =
-        row["crossfade"]["segment_accuracy"];
-  }
+  report.summary = StageSummary(data, protocol, metrics, multiaction);
   return report;
 }
 

@@ -6,7 +6,7 @@
 #include <set>
 
 #include <glog/logging.h>
-#include <torch/torch.h>
+#include <torch/types.h>
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/logging.h"

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include <glog/logging.h>
-#include <torch/torch.h>
+#include <torch/types.h>
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/hdf5_io.h"
