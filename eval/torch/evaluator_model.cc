@@ -491,27 +491,13 @@ void WriteEmbeddings(const std::string& path, const torch::Tensor& e) {
   WriteNpyF32(path, c.sizes().vec(), c.data_ptr<float>());
 }
 
-}  // namespace
-
-void RunEmbed(const EmbedFiles& f) {
-  const bool any_text = !f.words.empty() || !f.pos.empty() ||
-                        !f.cap_lens.empty() || !f.text_out.empty();
-  const bool all_text = !f.words.empty() && !f.pos.empty() &&
-                        !f.cap_lens.empty() && !f.text_out.empty();
-  if (any_text && !all_text) {
-    throw InputError("--words/--pos/--cap-lens/--text-out",
-                     "",
-                     "the text side needs all four options");
-  }
-  const torch::Device device = torch_stages::ParseDevice("--device", f.device);
-  Evaluator model = LoadEvaluatorWeights(f.weights);
-  model->to(device);
-  model->eval();
+// Embeds the normalised motions of f.motions [B, T, D] (lengths f.m_lens) in
+// chunks of `chunk` and writes f.motion_out [B, E].
+void EmbedMotions(const EmbedFiles& f,
+                  Evaluator& model,
+                  torch::Device device,
+                  int64_t chunk) {
   const EvaluatorSizes& s = model->sizes;
-  torch::NoGradGuard no_grad;
-  const int64_t chunk = std::max<int64_t>(1, f.batch_size);
-
-  // Motions.
   std::vector<int64_t> shape;
   std::vector<float> motions = ReadNpyAsFloat(f.motions, {}, true, &shape);
   if (shape.size() != 3 || shape[2] != s.dim_pose || shape[1] < kUnitLength) {
@@ -538,9 +524,15 @@ void RunEmbed(const EmbedFiles& f) {
   WriteEmbeddings(
       f.motion_out,
       b > 0 ? torch::cat(motion_out) : torch::zeros({0, s.embedding_size}));
-  if (!all_text) return;
+}
 
-  // Texts.
+// Embeds the captions of f.words [B, L, W], f.pos and f.cap_lens in chunks
+// of `chunk` and writes f.text_out [B, E].
+void EmbedTexts(const EmbedFiles& f,
+                Evaluator& model,
+                torch::Device device,
+                int64_t chunk) {
+  const EvaluatorSizes& s = model->sizes;
   std::vector<int64_t> wshape, pshape;
   std::vector<float> words = ReadNpyAsFloat(f.words, {}, true, &wshape);
   if (wshape.size() != 3 || wshape[2] != s.dim_word || wshape[1] < 1) {
@@ -574,6 +566,28 @@ void RunEmbed(const EmbedFiles& f) {
   WriteEmbeddings(
       f.text_out,
       bt > 0 ? torch::cat(text_out) : torch::zeros({0, s.embedding_size}));
+}
+
+}  // namespace
+
+void RunEmbed(const EmbedFiles& f) {
+  const bool any_text = !f.words.empty() || !f.pos.empty() ||
+                        !f.cap_lens.empty() || !f.text_out.empty();
+  const bool all_text = !f.words.empty() && !f.pos.empty() &&
+                        !f.cap_lens.empty() && !f.text_out.empty();
+  if (any_text && !all_text) {
+    throw InputError("--words/--pos/--cap-lens/--text-out",
+                     "",
+                     "the text side needs all four options");
+  }
+  const torch::Device device = torch_stages::ParseDevice("--device", f.device);
+  Evaluator model = LoadEvaluatorWeights(f.weights);
+  model->to(device);
+  model->eval();
+  torch::NoGradGuard no_grad;
+  const int64_t chunk = std::max<int64_t>(1, f.batch_size);
+  EmbedMotions(f, model, device, chunk);
+  if (all_text) EmbedTexts(f, model, device, chunk);
 }
 
 }  // namespace comand::eval_torch

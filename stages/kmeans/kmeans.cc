@@ -445,6 +445,43 @@ void SumChunk(const RowMatrixXf& x,
   }
 }
 
+// The centroid sums and counts of all chunks, added serially in chunk order
+// (the same bits for any thread count).
+void MergeChunkSums(const std::vector<double>& partial,
+                    const std::vector<int64_t>& partial_counts,
+                    int64_t chunks,
+                    int k,
+                    int d,
+                    RowMatrixXd* sums,
+                    std::vector<int64_t>* counts) {
+  sums->setZero(k, d);
+  counts->assign(k, 0);
+  for (int64_t ch = 0; ch < chunks; ++ch) {
+    *sums += Eigen::Map<const RowMatrixXd>(partial.data() + ch * k * d, k, d);
+    for (int j = 0; j < k; ++j) (*counts)[j] += partial_counts[ch * k + j];
+  }
+}
+
+// Moves each non-empty centre to its members' mean; `shift` [k] gets each
+// centre's move (L2). Returns the sum of the squared moves.
+double MoveCentroids(const RowMatrixXd& sums,
+                     const std::vector<int64_t>& counts,
+                     RowMatrixXf* c,
+                     std::vector<double>* shift) {
+  const int k = static_cast<int>(counts.size());
+  shift->assign(k, 0.0);
+  double shift_total = 0.0;
+  for (int j = 0; j < k; ++j) {
+    if (counts[j] == 0) continue;  // keep the old centre
+    const Eigen::RowVectorXf cj =
+        (sums.row(j) / static_cast<double>(counts[j])).cast<float>();
+    (*shift)[j] = (cj.cast<double>() - c->row(j).cast<double>()).norm();
+    shift_total += (*shift)[j] * (*shift)[j];
+    c->row(j) = cj;
+  }
+  return shift_total;
+}
+
 // One Hamerly-Lloyd run on prepared data; tol is absolute (squared shift).
 KMeansResult Lloyd(const Dataset& data,
                    const RowMatrixXf& initial_centroids,
@@ -489,23 +526,9 @@ KMeansResult Lloyd(const Dataset& data,
                partial_counts.data() + ch * k);
     });
     if (it == 0) first_seconds = SecondsSince(t0);
-    sums.setZero(k, d);
-    counts.assign(k, 0);
-    for (int64_t ch = 0; ch < chunks; ++ch) {
-      sums += Eigen::Map<const RowMatrixXd>(partial.data() + ch * k * d, k, d);
-      for (int j = 0; j < k; ++j) counts[j] += partial_counts[ch * k + j];
-    }
+    MergeChunkSums(partial, partial_counts, chunks, k, d, &sums, &counts);
     RelocateEmpty(x, c, st.labels, threads, &sums, &counts);
-    shift.assign(k, 0.0);
-    double shift_total = 0.0;
-    for (int j = 0; j < k; ++j) {
-      if (counts[j] == 0) continue;  // keep the old centre
-      const Eigen::RowVectorXf cj =
-          (sums.row(j) / static_cast<double>(counts[j])).cast<float>();
-      shift[j] = (cj.cast<double>() - c.row(j).cast<double>()).norm();
-      shift_total += shift[j] * shift[j];
-      c.row(j) = cj;
-    }
+    const double shift_total = MoveCentroids(sums, counts, &c, &shift);
     ++it;
     if (st.labels == labels_old) {
       strict = true;

@@ -86,6 +86,75 @@ class ReportStage : public Stage {
   std::string gates_hash_;
 };
 
+// Writes table3.md, table1.md and (when evaluate wrote one) multiaction.md;
+// returns the multi-action scores (null when there are none).
+Json WriteTables(const RunContext& ctx,
+                 const Json& metrics,
+                 const std::string& metrics_path,
+                 StageReport* report) {
+  WriteFileAtomic((ctx.stage_dir / "table3.md").string(),
+                  FormatTable3(metrics, metrics_path));
+  report->outputs.push_back("table3.md");
+  const fs::path table1 = ctx.InputDir("clusters") / "report.md";
+  WriteFileAtomic((ctx.stage_dir / "table1.md").string(),
+                  ReadFile(table1.string()));
+  report->outputs.push_back("table1.md");
+  // Multi-action scoring (older evaluate outputs have none).
+  const fs::path multiaction_path =
+      ctx.InputDir("evaluate") / "multiaction.json";
+  Json multiaction;
+  if (fs::exists(multiaction_path)) {
+    multiaction = ReadJson(multiaction_path.string());
+    WriteFileAtomic((ctx.stage_dir / "multiaction.md").string(),
+                    FormatMultiActionTable(multiaction));
+    report->outputs.push_back("multiaction.md");
+  }
+  return multiaction;
+}
+
+// Checks each gate against its stage's report (a missing file fails it).
+std::vector<GateResult> CheckGates(const RunContext& ctx,
+                                   const std::vector<Gate>& gates) {
+  std::vector<GateResult> results;
+  for (const Gate& g : gates) {
+    const fs::path file = ctx.InputDir(g.stage) / g.file;
+    GateResult r;
+    if (!fs::exists(file)) {
+      r.gate = g;
+      r.message = g.name + ": " + file.string() + " does not exist";
+    } else {
+      r = CheckGate(g, ReadJson(file.string()));
+    }
+    LOG(INFO) << "report: gate " << (r.passed ? "passed: " : "FAILED: ")
+              << r.message;
+    results.push_back(r);
+  }
+  return results;
+}
+
+// Appends one history line of this run to work_dir/history.jsonl (a log, not
+// an output).
+void AppendHistory(const RunContext& ctx,
+                   const std::string& config_path,
+                   bool passed,
+                   const Json& metrics,
+                   const Json& clusters,
+                   const std::vector<GateResult>& results) {
+  Json line = {{"finished", UtcNow()},
+               {"config", config_path},
+               {"passed", passed},
+               {"rows", Headline(metrics)}};
+  Json values = Json::object();
+  for (const GateResult& r : results) values[r.gate.name] = r.value;
+  line["gates"] = values;
+  if (clusters.contains("nmi")) line["clusters_nmi"] = clusters["nmi"];
+  std::ofstream history(ctx.work_dir / "history.jsonl", std::ios::app);
+  history << line.dump() << "\n";
+  if (!history)
+    LOG(WARNING) << "report: cannot append to "
+                 << (ctx.work_dir / "history.jsonl").string();
+}
+
 StageReport ReportStage::Run(const RunContext& ctx) {
   if (!options_.gates.empty() && gates_hash_.empty())
     throw InputError(options_.gates,
@@ -99,42 +168,15 @@ StageReport ReportStage::Run(const RunContext& ctx) {
       ReadJson((ctx.InputDir("clusters") / "report.json").string());
 
   StageReport report;
-  WriteFileAtomic((ctx.stage_dir / "table3.md").string(),
-                  FormatTable3(metrics, metrics_path));
-  report.outputs.push_back("table3.md");
-  const fs::path table1 = ctx.InputDir("clusters") / "report.md";
-  WriteFileAtomic((ctx.stage_dir / "table1.md").string(),
-                  ReadFile(table1.string()));
-  report.outputs.push_back("table1.md");
-  // Multi-action scoring (older evaluate outputs have none).
-  const fs::path multiaction_path =
-      ctx.InputDir("evaluate") / "multiaction.json";
-  Json multiaction;
-  if (fs::exists(multiaction_path)) {
-    multiaction = ReadJson(multiaction_path.string());
-    WriteFileAtomic((ctx.stage_dir / "multiaction.md").string(),
-                    FormatMultiActionTable(multiaction));
-    report.outputs.push_back("multiaction.md");
-  }
+  const Json multiaction = WriteTables(ctx, metrics, metrics_path, &report);
 
   // Gates, each against its stage's report.
-  std::vector<GateResult> results;
+  const std::vector<GateResult> results = CheckGates(ctx, gates_);
   Json gates_json = Json::array();
   std::string failures;
-  for (const Gate& g : gates_) {
-    const fs::path file = ctx.InputDir(g.stage) / g.file;
-    GateResult r;
-    if (!fs::exists(file)) {
-      r.gate = g;
-      r.message = g.name + ": " + file.string() + " does not exist";
-    } else {
-      r = CheckGate(g, ReadJson(file.string()));
-    }
-    LOG(INFO) << "report: gate " << (r.passed ? "passed: " : "FAILED: ")
-              << r.message;
+  for (const GateResult& r : results) {
     if (!r.passed) failures += (failures.empty() ? "" : "; ") + r.message;
     gates_json.push_back(GateResultJson(r));
-    results.push_back(r);
   }
   const bool passed = failures.empty();
   Json out = {{"table3", metrics},
@@ -145,22 +187,7 @@ StageReport ReportStage::Run(const RunContext& ctx) {
   WriteJson((ctx.stage_dir / "report.json").string(), out);
   report.outputs.push_back("report.json");
 
-  // One history line per run (appended; a log, not an output).
-  Json line = {{"finished", UtcNow()},
-               {"config", config_path_},
-               {"passed", passed},
-               {"rows", Headline(metrics)}};
-  Json values = Json::object();
-  for (const GateResult& r : results) values[r.gate.name] = r.value;
-  line["gates"] = values;
-  if (clusters.contains("nmi")) line["clusters_nmi"] = clusters["nmi"];
-  {
-    std::ofstream history(ctx.work_dir / "history.jsonl", std::ios::app);
-    history << line.dump() << "\n";
-    if (!history)
-      LOG(WARNING) << "report: cannot append to "
-                   << (ctx.work_dir / "history.jsonl").string();
-  }
+  AppendHistory(ctx, config_path_, passed, metrics, clusters, results);
   if (!passed) throw InputError(options_.gates, "gates", "failed: " + failures);
   report.num_items = static_cast<int64_t>(results.size());
   report.summary = {{"gates", static_cast<int64_t>(results.size())},

@@ -138,15 +138,21 @@ Vec3 HipPosition(const BodyTargets& t, int side) {
   return t.root + PelvisRotation(t) * Offset(side == kLeft ? 1 : 2);
 }
 
-SolvedPose SolvePose(const BodyTargets& t) {
-  SolvedPose p;
-  auto& world = p.world;
-  auto& pos = p.positions;
-  auto place = [&](int j) {
-    pos[j] = pos[kParents[j]] + world[kParents[j]] * Offset(j);
-  };
-  p.root = t.root;
-  pos[0] = t.root;
+namespace {
+
+// Places joint j: its parent's position plus the parent's rotation of its
+// rest offset.
+void Place(int j, SolvedPose* p) {
+  p->positions[j] =
+      p->positions[kParents[j]] + p->world[kParents[j]] * Offset(j);
+}
+
+// The pelvis, spine, neck and head; returns the chest rotation (spine3),
+// which the collars hang from.
+Mat3 SolveTrunk(const BodyTargets& t, SolvedPose* p) {
+  auto& world = p->world;
+  p->root = t.root;
+  p->positions[0] = t.root;
   world[0] = PelvisRotation(t);
   // Spine: the trunk bend is spread evenly over spine1..3.
   const Mat3 step = RotY(t.spine_yaw / 3.0) * RotX(t.spine_pitch / 3.0) *
@@ -157,78 +163,95 @@ SolvedPose SolvePose(const BodyTargets& t) {
   world[9] = trunk * RotX(kNeckTilt);
   world[12] = trunk * RotY(t.head_yaw) * RotX(t.head_pitch - kHeadUp);
   world[15] = world[12];
-  for (int j : {1, 2, 3, 6, 9, 12, 15}) place(j);
-  // Legs: exact two-bone IK to the ankle targets.
-  for (int side : {kLeft, kRight}) {
-    const int hip = side == kLeft ? 1 : 2;
-    const int knee = hip + 3, ankle = hip + 6, toe = hip + 9;
-    const FootTarget& foot = t.foot[side];
-    const Vec3 lateral = t.knee_pelvis_weight * LeftOf(t.yaw) +
-                         (1.0 - t.knee_pelvis_weight) * LeftOf(foot.yaw);
-    const Vec3 u = (foot.ankle - pos[hip]).normalized();
-    // The knee points along u × lateral: forward for a leg hanging down.
-    const Vec3 h = PerpendicularTowards(u, lateral, LeftOf(t.yaw));
-    Vec3 thigh, shin;
-    TwoBoneIk(pos[hip],
-              foot.ankle,
-              ThighLength(side),
-              ShinLength(side),
-              LegReach(side, kMaxKneeFlex),
-              LegReach(side, kMinKneeFlex),
-              u.cross(h),
-              &thigh,
-              &shin);
-    world[hip] = Columns(h, -thigh, h.cross(-thigh));
-    world[knee] = Columns(h, -shin, h.cross(-shin));
-    world[ankle] = RotY(foot.yaw) * RotX(foot.pitch);
-    world[toe] = world[ankle];
-    place(knee);
-    place(ankle);
-    place(toe);
+  for (int j : {1, 2, 3, 6, 9, 12, 15}) Place(j, p);
+  return trunk;
+}
+
+// One leg: exact two-bone IK to the ankle target.
+void SolveLeg(const BodyTargets& t, int side, SolvedPose* p) {
+  auto& world = p->world;
+  const int hip = side == kLeft ? 1 : 2;
+  const int knee = hip + 3, ankle = hip + 6, toe = hip + 9;
+  const FootTarget& foot = t.foot[side];
+  const Vec3 lateral = t.knee_pelvis_weight * LeftOf(t.yaw) +
+                       (1.0 - t.knee_pelvis_weight) * LeftOf(foot.yaw);
+  const Vec3 u = (foot.ankle - p->positions[hip]).normalized();
+  // The knee points along u × lateral: forward for a leg hanging down.
+  const Vec3 h = PerpendicularTowards(u, lateral, LeftOf(t.yaw));
+  Vec3 thigh, shin;
+  TwoBoneIk(p->positions[hip],
+            foot.ankle,
+            ThighLength(side),
+            ShinLength(side),
+            LegReach(side, kMaxKneeFlex),
+            LegReach(side, kMinKneeFlex),
+            u.cross(h),
+            &thigh,
+            &shin);
+  world[hip] = Columns(h, -thigh, h.cross(-thigh));
+  world[knee] = Columns(h, -shin, h.cross(-shin));
+  world[ankle] = RotY(foot.yaw) * RotX(foot.pitch);
+  world[toe] = world[ankle];
+  Place(knee, p);
+  Place(ankle, p);
+  Place(toe, p);
+}
+
+// One arm: the collar posture, then the bone directions (blended with IK
+// when the target asks).
+void SolveArm(const BodyTargets& t,
+              int side,
+              const Mat3& trunk,
+              SolvedPose* p) {
+  auto& world = p->world;
+  const int collar = side == kLeft ? 13 : 14;
+  const int shoulder = collar + 3, elbow = collar + 5, wrist = collar + 7;
+  const ArmTarget& arm = t.arm[side];
+  const double s = SideSign(side);
+  world[collar] = trunk * RotX(kShoulderForward + arm.protraction) *
+                  RotZ(s * (kPi - (kShoulderTilt - arm.elevation)));
+  Place(collar, p);
+  Place(shoulder, p);
+  const Vec3 d_u = arm.upper_dir.normalized();
+  const Vec3 b = PerpendicularTowards(d_u, arm.bend_dir, Vec3::UnitZ());
+  Vec3 upper_dir = d_u;
+  Vec3 fore_dir = std::cos(arm.elbow_flex) * d_u + std::sin(arm.elbow_flex) * b;
+  if (arm.ik_weight > 0.0) {
+    const double l1 = UpperArmLength(side), l2 = ForearmLength(side);
+    const Vec3 target =
+        trunk.transpose() * (arm.wrist_target - p->positions[shoulder]);
+    Vec3 ik_upper, ik_fore;
+    TwoBoneIk(Vec3::Zero(),
+              target,
+              l1,
+              l2,
+              0.25 * (l1 + l2),
+              0.995 * (l1 + l2),
+              arm.elbow_hint,
+              &ik_upper,
+              &ik_fore);
+    upper_dir = Nlerp(upper_dir, ik_upper, arm.ik_weight);
+    fore_dir = Nlerp(fore_dir, ik_fore, arm.ik_weight);
   }
-  // Arms: collar posture, then directions (blended with IK when asked).
-  for (int side : {kLeft, kRight}) {
-    const int collar = side == kLeft ? 13 : 14;
-    const int shoulder = collar + 3, elbow = collar + 5, wrist = collar + 7;
-    const ArmTarget& arm = t.arm[side];
-    const double s = SideSign(side);
-    world[collar] = trunk * RotX(kShoulderForward + arm.protraction) *
-                    RotZ(s * (kPi - (kShoulderTilt - arm.elevation)));
-    place(collar);
-    place(shoulder);
-    const Vec3 d_u = arm.upper_dir.normalized();
-    const Vec3 b = PerpendicularTowards(d_u, arm.bend_dir, Vec3::UnitZ());
-    Vec3 upper_dir = d_u;
-    Vec3 fore_dir =
-        std::cos(arm.elbow_flex) * d_u + std::sin(arm.elbow_flex) * b;
-    if (arm.ik_weight > 0.0) {
-      const double l1 = UpperArmLength(side), l2 = ForearmLength(side);
-      const Vec3 target =
-          trunk.transpose() * (arm.wrist_target - pos[shoulder]);
-      Vec3 ik_upper, ik_fore;
-      TwoBoneIk(Vec3::Zero(),
-                target,
-                l1,
-                l2,
-                0.25 * (l1 + l2),
-                0.995 * (l1 + l2),
-                arm.elbow_hint,
-                &ik_upper,
-                &ik_fore);
-      upper_dir = Nlerp(upper_dir, ik_upper, arm.ik_weight);
-      fore_dir = Nlerp(fore_dir, ik_fore, arm.ik_weight);
-    }
-    Mat3 upper, fore;
-    ArmFrames(upper_dir, fore_dir, b, &upper, &fore);
-    world[shoulder] = trunk * upper;
-    world[elbow] = trunk * fore;
-    world[wrist] = world[elbow];
-    place(elbow);
-    place(wrist);
-  }
-  p.local[0] = world[0];
+  Mat3 upper, fore;
+  ArmFrames(upper_dir, fore_dir, b, &upper, &fore);
+  world[shoulder] = trunk * upper;
+  world[elbow] = trunk * fore;
+  world[wrist] = world[elbow];
+  Place(elbow, p);
+  Place(wrist, p);
+}
+
+}  // namespace
+
+SolvedPose SolvePose(const BodyTargets& t) {
+  SolvedPose p;
+  const Mat3 trunk = SolveTrunk(t, &p);
+  for (int side : {kLeft, kRight}) SolveLeg(t, side, &p);
+  for (int side : {kLeft, kRight}) SolveArm(t, side, trunk, &p);
+  p.local[0] = p.world[0];
   for (int j = 1; j < kNumJoints; ++j) {
-    p.local[j] = world[kParents[j]].transpose() * world[j];
+    p.local[j] = p.world[kParents[j]].transpose() * p.world[j];
   }
   return p;
 }

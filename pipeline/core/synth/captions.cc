@@ -19,6 +19,7 @@ struct Entry {
 };
 
 // Every word the templates use, with its tag and lemma.
+// long-function-ok: a lexicon table, one entry a line.
 const std::map<std::string, Entry>& Lexicon() {
   static const auto* lexicon = new std::map<std::string, Entry>{
       // determiners, pronouns, conjunctions, numbers

@@ -22,6 +22,8 @@ int FitRepetitions(
 
 }  // namespace
 
+// long-function-ok: a keyframe table (chamber, snap, retract per kick) whose
+// random draws are interleaved with its keys; the draw order fixes the data.
 void BuildKick(int side, const ActionContext& ctx, Rng* rng, ActionClip* clip) {
   const Style& style = ctx.style;
   const double s = SideSign(side);

@@ -23,6 +23,8 @@ double TakeoffHeight(double half_width,
 
 }  // namespace
 
+// long-function-ok: a keyframe table (crouch, push, flight, landing,
+// recovery) evaluated per frame; its random draws fix the data.
 void BuildJump(const ActionContext& ctx, Rng* rng, ActionClip* clip) {
   const Style& style = ctx.style;
   const double rise = rng->Uniform(0.06, 0.16) * style.energy;  // flight apex

@@ -153,6 +153,97 @@ double ToeOffPitch(int side,
   return hi;
 }
 
+// The pitch at which `step` of foot `side` leaves the floor: the toe-off
+// pitch that keeps the leg within reach of the hip at lift-off.
+double LiftPitch(int side,
+                 const Gait& g,
+                 const RootPath& path,
+                 const std::function<double(double)>& height,
+                 const Footstep& step) {
+  const double yaw = path.Yaw(step.t_up);
+  const Vec3 hip = path.Position(step.t_up) +
+                   SideSign(side) * HipWidth(side) * LeftOf(yaw) +
+                   Vec3(0.0, height(step.t_up), 0.0);
+  const Vec3 toe =
+      ToeFromAnkle(side, step.ankle, step.yaw, StancePitch(side, step));
+  return ToeOffPitch(
+      side, hip, toe, step.yaw, g.toe_off_knee, StancePitch(side, step));
+}
+
+// The standing plant of foot `side` before the gait; `*n` is the gait cycle
+// of its stance (phase offset + n), the one before its first step.
+Footstep StandingPlant(int side,
+                       const Gait& g,
+                       const Phase& phase,
+                       double stand_half_width,
+                       const Style& style,
+                       double* n) {
+  const double s = SideSign(side);
+  const double offset = 0.5 * side;  // touchdown phase of this foot
+  Footstep stand;
+  stand.ankle = Vec3(s * stand_half_width, kAnkleHeight, -0.02);
+  stand.yaw = s * style.toe_out;
+  // The stance that holds the gait start, if this foot is on the floor then.
+  *n = std::floor(phase.start() - offset);
+  if (phase.start() < offset + *n + g.duty) {
+    stand.t_heel_off = phase.Time(offset + *n + g.duty * (1.0 - g.toe_frac));
+    stand.t_up = phase.Time(offset + *n + g.duty);
+  } else {  // the leading foot: lifts at the start, heel first
+    stand.t_up = phase.Time(phase.start());
+    stand.t_heel_off = stand.t_up - 0.2;
+  }
+  return stand;
+}
+
+// The gait step of foot `side` that touches down at phase `down`, after
+// `prev` (pitch_up is left to the caller).
+Footstep GaitStep(int side,
+                  const Gait& g,
+                  const Phase& phase,
+                  const RootPath& path,
+                  double down,
+                  const Footstep& prev) {
+  const double s = SideSign(side);
+  const double flat = FlatPitch(side);
+  const double ms = g.reach * 0.5 * g.step_freq / g.speed;  // pelvis over ankle
+  Footstep step;
+  step.t_down = phase.Time(down);
+  step.t_flat = phase.Time(down + g.duty * g.heel_frac);
+  step.t_heel_off = phase.Time(down + g.duty * (1.0 - g.toe_frac));
+  step.t_up = phase.Time(down + g.duty);
+  // Planted a step length ahead, so the pelvis passes over it at `ms`.
+  const double yaw = path.Yaw(phase.Time(down + ms));
+  step.ankle = path.Position(step.t_down) + g.reach * Forward(yaw) +
+               s * g.half_width * LeftOf(yaw);
+  step.stance_pitch = flat + g.ball;
+  step.ankle.y() = PlantedAnkleHeight(side, step.stance_pitch);
+  step.yaw = yaw + s * g.toe_out;
+  step.pitch_down = step.stance_pitch - g.toe_up;
+  step.lift = g.lift;
+  step.lift_peak = g.lift_peak;
+  // A runner's foot must not arrive early: it would wait ahead of the
+  // hip and straighten the knee before touchdown.
+  step.lift_frac = 0.0;
+  step.drop_frac = g.run ? 0.0 : 0.08;
+  // The swing leaves the floor at about the pelvis speed.
+  const Vec3 off = AnkleFromToe(
+      side,
+      ToeFromAnkle(side, prev.ankle, prev.yaw, StancePitch(side, prev)),
+      prev.yaw,
+      prev.pitch_up);
+  const double travel =
+      std::hypot(step.ankle.x() - off.x(), step.ankle.z() - off.z());
+  const double pelvis_speed =
+      (path.Position(prev.t_up + 0.01) - path.Position(prev.t_up)).norm() /
+      0.01;
+  step.swing_start_rate =
+      std::clamp((g.run ? 0.5 : 1.1) * pelvis_speed *
+                     (step.t_down - prev.t_up) / std::max(travel, 1e-3),
+                 0.0,
+                 1.5);
+  return step;
+}
+
 // The footsteps of one foot: a standing plant, then gait steps until well
 // past the end of the clip. `height(t)` is the nominal pelvis height.
 std::vector<Footstep> PlanFoot(int side,
@@ -163,75 +254,17 @@ std::vector<Footstep> PlanFoot(int side,
                                double stand_half_width,
                                const Style& style,
                                double t_end) {
-  auto pitch_up = [&](const Footstep& step) {
-    const double yaw = path.Yaw(step.t_up);
-    const Vec3 hip = path.Position(step.t_up) +
-                     SideSign(side) * HipWidth(side) * LeftOf(yaw) +
-                     Vec3(0.0, height(step.t_up), 0.0);
-    const Vec3 toe =
-        ToeFromAnkle(side, step.ankle, step.yaw, StancePitch(side, step));
-    return ToeOffPitch(
-        side, hip, toe, step.yaw, g.toe_off_knee, StancePitch(side, step));
-  };
-  const double s = SideSign(side);
-  const double flat = FlatPitch(side);
   const double offset = 0.5 * side;  // touchdown phase of this foot
-  const double ms = g.reach * 0.5 * g.step_freq / g.speed;  // pelvis over ankle
   std::vector<Footstep> steps;
-  Footstep stand;
-  stand.ankle = Vec3(s * stand_half_width, kAnkleHeight, -0.02);
-  stand.yaw = s * style.toe_out;
-  // The stance that holds the gait start, if this foot is on the floor then.
-  double n = std::floor(phase.start() - offset);
-  if (phase.start() < offset + n + g.duty) {
-    stand.t_heel_off = phase.Time(offset + n + g.duty * (1.0 - g.toe_frac));
-    stand.t_up = phase.Time(offset + n + g.duty);
-  } else {  // the leading foot: lifts at the start, heel first
-    stand.t_up = phase.Time(phase.start());
-    stand.t_heel_off = stand.t_up - 0.2;
-  }
-  stand.pitch_up = pitch_up(stand);
+  double n = 0.0;
+  Footstep stand = StandingPlant(side, g, phase, stand_half_width, style, &n);
+  stand.pitch_up = LiftPitch(side, g, path, height, stand);
   steps.push_back(stand);
   for (n += 1.0;; n += 1.0) {
     const double down = offset + n;
-    Footstep step;
-    step.t_down = phase.Time(down);
-    if (step.t_down > t_end + 1.0) break;
-    step.t_flat = phase.Time(down + g.duty * g.heel_frac);
-    step.t_heel_off = phase.Time(down + g.duty * (1.0 - g.toe_frac));
-    step.t_up = phase.Time(down + g.duty);
-    // Planted a step length ahead, so the pelvis passes over it at `ms`.
-    const double yaw = path.Yaw(phase.Time(down + ms));
-    step.ankle = path.Position(step.t_down) + g.reach * Forward(yaw) +
-                 s * g.half_width * LeftOf(yaw);
-    step.stance_pitch = flat + g.ball;
-    step.ankle.y() = PlantedAnkleHeight(side, step.stance_pitch);
-    step.yaw = yaw + s * g.toe_out;
-    step.pitch_down = step.stance_pitch - g.toe_up;
-    step.pitch_up = pitch_up(step);
-    step.lift = g.lift;
-    step.lift_peak = g.lift_peak;
-    // A runner's foot must not arrive early: it would wait ahead of the
-    // hip and straighten the knee before touchdown.
-    step.lift_frac = 0.0;
-    step.drop_frac = g.run ? 0.0 : 0.08;
-    // The swing leaves the floor at about the pelvis speed.
-    const Footstep& prev = steps.back();
-    const Vec3 off = AnkleFromToe(
-        side,
-        ToeFromAnkle(side, prev.ankle, prev.yaw, StancePitch(side, prev)),
-        prev.yaw,
-        prev.pitch_up);
-    const double travel =
-        std::hypot(step.ankle.x() - off.x(), step.ankle.z() - off.z());
-    const double pelvis_speed =
-        (path.Position(prev.t_up + 0.01) - path.Position(prev.t_up)).norm() /
-        0.01;
-    step.swing_start_rate =
-        std::clamp((g.run ? 0.5 : 1.1) * pelvis_speed *
-                       (step.t_down - prev.t_up) / std::max(travel, 1e-3),
-                   0.0,
-                   1.5);
+    if (phase.Time(down) > t_end + 1.0) break;
+    Footstep step = GaitStep(side, g, phase, path, down, steps.back());
+    step.pitch_up = LiftPitch(side, g, path, height, step);
     steps.push_back(step);
   }
   return steps;

@@ -10,6 +10,8 @@
 
 namespace comand::synth {
 
+// long-function-ok: a keyframe table (steps, headings, lifts) whose random
+// draws are interleaved with its keys; the draw order fixes the data.
 void BuildTurnInPlace(const ActionContext& ctx, Rng* rng, ActionClip* clip) {
   const Style& style = ctx.style;
   // Steps of 35–50° (at most 50° in short clips), 0.5–0.75 s apart, plus

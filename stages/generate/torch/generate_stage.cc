@@ -72,6 +72,88 @@ RowMatrixXf TrainLatents(const stages::MotionStore& store,
   return db;
 }
 
+// The keys: every caption of every test item at both crop lengths;
+// identical captions share entries.
+std::map<CacheKey, const stages::StoredCaption*> CacheKeys(
+    const stages::MotionStore& store,
+    const std::vector<evaluate::TestItem>& items) {
+  std::map<CacheKey, const stages::StoredCaption*> keys;
+  for (const evaluate::TestItem& it : items) {
+    for (int c : it.captions) {
+      const stages::StoredCaption& cap = store.motions[it.motion].captions[c];
+      for (int length : evaluate::CropLengths(it.num_rows))
+        keys.emplace(CacheKey{cap.text, length, -1}, &cap);
+    }
+  }
+  return keys;
+}
+
+// The plain and matched variants: the joints of each key's predicted
+// latents, and of their nearest training latents.
+void GenerateKeys(const std::map<CacheKey, const stages::StoredCaption*>& keys,
+                  const matching::LatentMatcher& matcher,
+                  int threads,
+                  Generator* gen,
+                  generate::GenerationCache* cache) {
+  CacheVariant& plain = cache->variants[generate::kVariantPlain];
+  CacheVariant& matched = cache->variants[generate::kVariantMatched];
+  Progress progress("generate", static_cast<int64_t>(keys.size()));
+  for (const auto& [key, caption] : keys) {
+    const std::string source = "generate: \"" + key.caption + "\"";
+    const RowMatrixXf latents = gen->Latents(*caption, key.length);
+    plain.Add(key, gen->Joints(latents, key.length, source));
+    const RowMatrixXf nearest =
+        matcher.Gather(matcher.Nearest(latents, threads));
+    matched.Add(key, gen->Joints(nearest, key.length, source));
+    progress.Advance();
+  }
+  progress.Finish();
+}
+
+// The multimodality variant, drawn once with the seed (evaluation.md
+// §11.1): repeated stochastic matches of sampled test captions. Returns the
+// number of items drawn.
+int64_t GenerateMultimodal(const generate::GenerateOptions& options,
+                           const std::vector<evaluate::TestItem>& items,
+                           const stages::MotionStore& store,
+                           const matching::LatentMatcher& matcher,
+                           uint64_t seed,
+                           int threads,
+                           Generator* gen,
+                           generate::GenerationCache* cache) {
+  CacheVariant& mm = cache->variants[generate::kVariantMultimodal];
+  std::mt19937_64 rng(seed ^ 0x6d6d5f73657473ull);  // "mm_sets"
+  std::vector<int> order(items.size());
+  for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
+  for (size_t i = order.size(); i > 1; --i)
+    std::swap(order[i - 1], order[rng() % i]);
+  const int64_t mm_items =
+      std::min<int64_t>(options.mm_num_samples, order.size());
+  Progress mm_progress("generate multimodality",
+                       mm_items * options.mm_num_repeats);
+  for (int64_t s = 0; s < mm_items; ++s) {
+    const evaluate::TestItem& it = items[order[s]];
+    const int c = it.captions[rng() % it.captions.size()];
+    const stages::StoredCaption& cap = store.motions[it.motion].captions[c];
+    const int length = evaluate::CropLengths(it.num_rows)[0];
+    const RowMatrixXf latents = gen->Latents(cap, length);
+    for (int64_t r = 0; r < options.mm_num_repeats; ++r) {
+      const CacheKey key{cap.text, length, static_cast<int>(r)};
+      if (mm.Find(key) >= 0) continue;  // a caption drawn twice
+      std::vector<uint64_t> draw_keys(latents.rows());
+      for (int64_t j = 0; j < latents.rows(); ++j)
+        draw_keys[j] =
+            ((static_cast<uint64_t>(s) * options.mm_num_repeats + r) << 16) + j;
+      const RowMatrixXf drawn = matcher.Gather(
+          matcher.StochasticMatch(latents, draw_keys, seed, threads));
+      mm.Add(key, gen->Joints(drawn, length, "generate: \"" + cap.text + "\""));
+      mm_progress.Advance();
+    }
+  }
+  mm_progress.Finish();
+  return mm_items;
+}
+
 }  // namespace
 
 StageReport RunGenerateStage(const RunContext& ctx) {
@@ -100,73 +182,22 @@ StageReport RunGenerateStage(const RunContext& ctx) {
       TrainLatents(store, table), options.match, ctx.seed, store_path);
   matcher.Save((ctx.stage_dir / "matcher.h5").string());
 
-  // The keys: every caption of every test item at both crop lengths;
-  // identical captions share entries.
   const std::vector<evaluate::TestItem> items =
       evaluate::BuildTestItems(store, stages::Split::kTest);
   if (items.empty())
     throw InputError(store_path, "test split", "no test items to generate for");
-  std::map<CacheKey, const stages::StoredCaption*> keys;
-  for (const evaluate::TestItem& it : items) {
-    for (int c : it.captions) {
-      const stages::StoredCaption& cap = store.motions[it.motion].captions[c];
-      for (int length : evaluate::CropLengths(it.num_rows))
-        keys.emplace(CacheKey{cap.text, length, -1}, &cap);
-    }
-  }
+  const std::map<CacheKey, const stages::StoredCaption*> keys =
+      CacheKeys(store, items);
 
   generate::GenerationCache cache;
   cache.width = 66;
-  CacheVariant& plain = cache.variants[generate::kVariantPlain];
-  CacheVariant& matched = cache.variants[generate::kVariantMatched];
   const int threads = ctx.num_threads;
-  Progress progress("generate", static_cast<int64_t>(keys.size()));
-  for (const auto& [key, caption] : keys) {
-    const std::string source = "generate: \"" + key.caption + "\"";
-    const RowMatrixXf latents = gen.Latents(*caption, key.length);
-    plain.Add(key, gen.Joints(latents, key.length, source));
-    const RowMatrixXf nearest =
-        matcher.Gather(matcher.Nearest(latents, threads));
-    matched.Add(key, gen.Joints(nearest, key.length, source));
-    progress.Advance();
-  }
-  progress.Finish();
-
-  // The multimodality set, drawn once with the seed (evaluation.md §11.1).
-  int64_t mm_items = 0;
-  if (options.multimodality) {
-    CacheVariant& mm = cache.variants[generate::kVariantMultimodal];
-    std::mt19937_64 rng(ctx.seed ^ 0x6d6d5f73657473ull);  // "mm_sets"
-    std::vector<int> order(items.size());
-    for (size_t i = 0; i < order.size(); ++i) order[i] = static_cast<int>(i);
-    for (size_t i = order.size(); i > 1; --i)
-      std::swap(order[i - 1], order[rng() % i]);
-    mm_items = std::min<int64_t>(options.mm_num_samples, order.size());
-    Progress mm_progress("generate multimodality",
-                         mm_items * options.mm_num_repeats);
-    for (int64_t s = 0; s < mm_items; ++s) {
-      const evaluate::TestItem& it = items[order[s]];
-      const int c = it.captions[rng() % it.captions.size()];
-      const stages::StoredCaption& cap = store.motions[it.motion].captions[c];
-      const int length = evaluate::CropLengths(it.num_rows)[0];
-      const RowMatrixXf latents = gen.Latents(cap, length);
-      for (int64_t r = 0; r < options.mm_num_repeats; ++r) {
-        const CacheKey key{cap.text, length, static_cast<int>(r)};
-        if (mm.Find(key) >= 0) continue;  // a caption drawn twice
-        std::vector<uint64_t> draw_keys(latents.rows());
-        for (int64_t j = 0; j < latents.rows(); ++j)
-          draw_keys[j] =
-              ((static_cast<uint64_t>(s) * options.mm_num_repeats + r) << 16) +
-              j;
-        const RowMatrixXf drawn = matcher.Gather(
-            matcher.StochasticMatch(latents, draw_keys, ctx.seed, threads));
-        mm.Add(key,
-               gen.Joints(drawn, length, "generate: \"" + cap.text + "\""));
-        mm_progress.Advance();
-      }
-    }
-    mm_progress.Finish();
-  }
+  GenerateKeys(keys, matcher, threads, &gen, &cache);
+  const int64_t mm_items =
+      options.multimodality
+          ? GenerateMultimodal(
+                options, items, store, matcher, ctx.seed, threads, &gen, &cache)
+          : 0;
 
   generate::WriteGenerationCache((ctx.stage_dir / "cache.h5").string(), cache);
   StageReport report;
