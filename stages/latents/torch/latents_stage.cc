@@ -38,6 +38,32 @@ void TrainingStats(const RowMatrixXf& afb,
   *std = (sq / n).array().sqrt().max(1e-6).matrix().cast<float>();
 }
 
+// The latent windows of training motions, the rows the stats come from.
+std::vector<int64_t> TrainRows(const PaeData& data) {
+  std::vector<int64_t> train_rows;
+  for (int64_t i = 0; i < static_cast<int64_t>(data.latent.size()); ++i) {
+    if (data.store.motions[data.latent.motion[i]].split ==
+        stages::Split::kTrain)
+      train_rows.push_back(i);
+  }
+  return train_rows;
+}
+
+// Latent windows come in motion order: offsets [M + 1] give each motion's
+// sequence of windows.
+std::vector<int64_t> MotionOffsets(const PaeData& data) {
+  const int64_t n = data.latent.size();
+  const int64_t m = static_cast<int64_t>(data.store.motions.size());
+  std::vector<int64_t> offset(m + 1, 0);
+  for (int64_t i = 0; i < n; ++i) {
+    CHECK(i == 0 || data.latent.motion[i] >= data.latent.motion[i - 1])
+        << "latent windows out of motion order";
+    ++offset[data.latent.motion[i] + 1];
+  }
+  for (int64_t k = 0; k < m; ++k) offset[k + 1] += offset[k];
+  return offset;
+}
+
 }  // namespace
 
 StageReport RunLatentsStage(const RunContext& ctx) {
@@ -73,12 +99,7 @@ StageReport RunLatentsStage(const RunContext& ctx) {
     throw InputError(
         ctx.config_path, "latents", "the PAE produced non-finite latents");
 
-  std::vector<int64_t> train_rows;
-  for (int64_t i = 0; i < n; ++i) {
-    if (data.store.motions[data.latent.motion[i]].split ==
-        stages::Split::kTrain)
-      train_rows.push_back(i);
-  }
+  const std::vector<int64_t> train_rows = TrainRows(data);
   if (train_rows.empty())
     throw InputError(
         ctx.config_path, "latents", "no training motions to normalise with");
@@ -89,15 +110,7 @@ StageReport RunLatentsStage(const RunContext& ctx) {
        std.transpose().array())
           .matrix();
 
-  // Latent windows come in motion order: offsets give each motion's sequence.
-  const int64_t m = static_cast<int64_t>(data.store.motions.size());
-  std::vector<int64_t> offset(m + 1, 0);
-  for (int64_t i = 0; i < n; ++i) {
-    CHECK(i == 0 || data.latent.motion[i] >= data.latent.motion[i - 1])
-        << "latent windows out of motion order";
-    ++offset[data.latent.motion[i] + 1];
-  }
-  for (int64_t k = 0; k < m; ++k) offset[k + 1] += offset[k];
+  const std::vector<int64_t> offset = MotionOffsets(data);
 
   Hdf5Writer w((ctx.stage_dir / "latents.h5").string());
   w.WriteMatrix("/afb", afb);
