@@ -8,6 +8,8 @@
 # with paths relative to the source tree: the same tree gives the same
 # versions on every machine and in every build folder.
 #
+cmake_minimum_required(VERSION 3.18)  # IN_LIST in a -P script
+
 # Inputs: SOURCE_DIR, MANIFEST, OUT_VERSIONS, OUT_ABI, ABI_HEADERS, ABI_SALT.
 
 file(STRINGS ${MANIFEST} lines)
