@@ -25,6 +25,7 @@
 #include "pipeline/cli/commands.h"
 #include "pipeline/core/config.h"
 #include "pipeline/core/error.h"
+#include "pipeline/core/frame_rate.h"
 #include "pipeline/core/logging.h"
 #include "pipeline/core/npy_io.h"
 #include "pipeline/engine/torch_loader.h"
@@ -91,7 +92,7 @@ void RunSynthesis(const std::string& command, const SynthesisArgs& a) {
                   fit.features.data());
     }
   }
-  LOG(INFO) << command << ": " << frames / 20 << " s, " << frames
+  LOG(INFO) << command << ": " << frames / kFramesPerSecond << " s, " << frames
             << " frames -> " << a.out;
 }
 

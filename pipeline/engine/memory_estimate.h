@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/frame_rate.h"
 #include "pipeline/core/hdf5_io.h"
 
 namespace comand {
@@ -29,11 +30,10 @@ namespace memory {
 
 constexpr int64_t kMiB = int64_t{1} << 20;
 constexpr int64_t kFloatBytes = 4;
-constexpr int64_t kFeatureDims = 263;     // HumanML3D features per frame
-constexpr int64_t kJointValues = 66;      // 22 joints x 3 per frame
-constexpr int64_t kPaeInputDims = 67;     // the PAE's normalised input (D)
-constexpr int64_t kFramesPerSecond = 20;  // motion store frame rate
-constexpr int64_t kMaxEvalRows = 196;     // an evaluator input's padded length
+constexpr int64_t kFeatureDims = 263;  // HumanML3D features per frame
+constexpr int64_t kJointValues = 66;   // 22 joints x 3 per frame
+constexpr int64_t kPaeInputDims = 67;  // the PAE's normalised input (D)
+constexpr int64_t kMaxEvalRows = 196;  // an evaluator input's padded length
 // What mapping libtorch adds to a process (the first torch stage pays it;
 // pipeline/engine/torch_plugin_api.h: ~160 MB).
 constexpr int64_t kTorchRuntimeBytes = 150 * kMiB;

@@ -8,6 +8,7 @@
 
 #include <glog/logging.h>
 
+#include "pipeline/core/frame_rate.h"
 #include "pipeline/core/logging.h"
 #include "pipeline/core/motion/stats.h"
 #include "pipeline/core/parallel.h"
@@ -191,7 +192,7 @@ class IngestRun {
   int64_t EstimateMemoryBytes() const {
     if (options_.source == "synthetic") {
       const int64_t frames_per_clip = static_cast<int64_t>(
-          options_.synthetic.max_seconds * memory::kFramesPerSecond + 1);
+          options_.synthetic.max_seconds * kFramesPerSecond + 1);
       return memory::IngestSyntheticBytes(options_.synthetic.num_motions *
                                           (options_.mirror ? 2 : 1) *
                                           frames_per_clip);

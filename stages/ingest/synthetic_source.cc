@@ -3,6 +3,7 @@
 
 #include <algorithm>
 
+#include "pipeline/core/frame_rate.h"
 #include "pipeline/core/synth/synth.h"
 #include "stages/ingest/ingest_source.h"
 
@@ -18,7 +19,7 @@ class SyntheticSource : public IngestSource {
     // A clip of T frames has T - 1 feature rows: keep every clip above
     // ingest.min_frames instead of generating clips that would be skipped.
     synth_.min_seconds =
-        std::max(synth_.min_seconds, (options.min_frames + 1) / 20.0);
+        std::max(synth_.min_seconds, (options.min_frames + 1) / kFps);
     synth_.max_seconds = std::max(synth_.max_seconds, synth_.min_seconds);
     synth_.Check("ingest.synthetic");
     for (const std::string& name : synth_.actions) {

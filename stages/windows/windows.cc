@@ -4,6 +4,8 @@
 
 #include <glog/logging.h>
 
+#include "pipeline/core/frame_rate.h"
+
 namespace comand::stages {
 
 int32_t ClampedFrames(int64_t centre, int64_t n, int64_t half) {
@@ -23,7 +25,8 @@ void AddTrainWindows(
 }
 
 int64_t NumLatents(int64_t n) {
-  return std::max<int64_t>(1, (2 * n + 20) / 40);
+  return std::max<int64_t>(1,
+                           (2 * n + kFramesPerSecond) / (2 * kFramesPerSecond));
 }
 
 void AddLatentWindows(int32_t motion,
@@ -33,7 +36,8 @@ void AddLatentWindows(int32_t motion,
   const int64_t half = window_length / 2;
   const int64_t j_count = NumLatents(n);
   for (int64_t j = 0; j < j_count; ++j) {
-    const int64_t c = std::min<int64_t>(20 * j + 10, n - 1);
+    const int64_t c =
+        std::min<int64_t>(kFramesPerSecond * j + kFramesPerSecond / 2, n - 1);
     set->motion.push_back(motion);
     set->centre.push_back(static_cast<int32_t>(c));
     set->clamped.push_back(ClampedFrames(c, n, half));

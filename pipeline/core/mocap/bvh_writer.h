@@ -9,11 +9,12 @@
 #include <Eigen/Core>
 
 #include "pipeline/core/eigen_types.h"
+#include "pipeline/core/frame_rate.h"
 
 namespace comand::mocap {
 
 struct BvhWriteOptions {
-  double fps = 20.0;     // frame rate; Frame Time = 1 / fps seconds
+  double fps = kFps;     // frame rate; Frame Time = 1 / fps seconds
   double scale = 100.0;  // input units (metres) → file units (centimetres)
   int precision = 6;     // digits after the decimal point of every value
 };

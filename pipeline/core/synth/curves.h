@@ -16,10 +16,11 @@
 
 #include <glog/logging.h>
 
+#include "pipeline/core/frame_rate.h"
+
 namespace comand::synth {
 
 constexpr double kPi = 3.14159265358979323846;
-constexpr double kFps = 20.0;         // HumanML3D frame rate
 constexpr double kDt = 1.0 / kFps;    // s per frame
 constexpr double kGravity = 9.81;     // m/s², for jump flight arcs
 constexpr double kDeg = kPi / 180.0;  // rad per degree

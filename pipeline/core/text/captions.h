@@ -8,6 +8,8 @@
 #include <utility>
 #include <vector>
 
+#include "pipeline/core/frame_rate.h"
+
 namespace comand::text {
 
 // One pre-tokenised word: "kick/VERB" -> {"kick", "VERB"} (spaCy universal
@@ -54,7 +56,8 @@ bool CoversWholeMotion(const Caption& caption);
 // {begin, end} pair, truncating like Python's int() and clamping to the int
 // range. For a whole-motion caption this is {0, 0}: check
 // CoversWholeMotion() first.
-std::pair<int, int> FrameRange(const Caption& caption, int fps = 20);
+std::pair<int, int> FrameRange(const Caption& caption,
+                               int fps = kFramesPerSecond);
 
 // Mirrors one word or phrase: left <-> right, leftward(s) <-> rightward(s),
 // clockwise <-> counterclockwise (counter-clockwise, anticlockwise and

@@ -15,6 +15,7 @@
 #include "eval/torch/action_classifier.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/file_util.h"
+#include "pipeline/core/frame_rate.h"
 #include "pipeline/core/hdf5_io.h"
 #include "pipeline/core/logging.h"
 #include "stages/evaluate/multiaction_table.h"
@@ -437,7 +438,8 @@ class SequenceScorer {
     const stages::MotionRecord& motion = store_.motions[set_.row_motion[real]];
     const int64_t frames = motion.features.rows();
     const int64_t j = real - set_.table.motion_offset[set_.row_motion[real]];
-    const int64_t centre = std::min<int64_t>(20 * j + 10, frames - 1);
+    const int64_t centre = std::min<int64_t>(
+        kFramesPerSecond * j + kFramesPerSecond / 2, frames - 1);
     int64_t first = centre - clip_frames_ / 2;
     first = std::clamp<int64_t>(
         first, 0, std::max<int64_t>(0, frames - clip_frames_));

@@ -154,56 +154,61 @@ StageReport LoadConverted(const RunContext& ctx, const EvaluatorOptions& o) {
   return report;
 }
 
-}  // namespace
-
-StageReport RunEvaluatorStage(const RunContext& ctx) {
-  const EvaluatorOptions o =
-      ReadEvaluatorOptions(ctx.config->Section("evaluator"));
-  if (!o.weights.empty()) return LoadConverted(ctx, o);
-  const torch::Device device =
-      torch_stages::ParseDevice(ctx.config_path, ctx.device);
-  const std::string store_path =
-      (ctx.InputDir("ingest") / "motions.h5").string();
-  const stages::MotionStore store = stages::ReadMotionStore(store_path);
-  const text::WordVectors full;
-  const WordTable table = StoreVocabulary(store, full, store_path);
-  int64_t skipped = 0;
-  const std::vector<EvaluatorClip> train =
-      SplitClips(store, stages::Split::kTrain, table, store_path, &skipped);
-  const std::vector<EvaluatorClip> val =
-      SplitClips(store, stages::Split::kVal, table, store_path, &skipped);
-  if (train.size() < 2)
-    throw InputError(store_path, "train", "fewer than 2 training clips");
-  if (val.size() < 2)
-    LOG(WARNING) << "evaluator: fewer than 2 validation clips; the last "
-                    "epoch is kept and val_loss is null";
-
+// The network sizes of `o` for a store of `dim_pose` features and a word
+// table of `dim_word`.
+EvaluatorSizes SizesOf(const EvaluatorOptions& o,
+                       int64_t dim_pose,
+                       int64_t dim_word) {
   EvaluatorSizes sizes;
-  sizes.dim_pose = store.mean.size();
+  sizes.dim_pose = dim_pose;
   sizes.movement_hidden = o.movement_hidden;
   sizes.movement_latent = o.movement_hidden;
   sizes.motion_hidden = o.motion_hidden;
-  sizes.dim_word = table.Dim();
+  sizes.dim_word = dim_word;
   sizes.text_hidden = o.text_hidden;
   sizes.embedding_size = o.embedding_size;
-  torch::manual_seed(ctx.seed);
-  Evaluator model(sizes);
-  const int64_t parameters = CountParameters(model);
-  LOG(INFO) << "evaluator: " << parameters << " parameters, " << train.size()
-            << " training clips, " << val.size() << " validation clips, "
-            << table.Size() << " words";
-  const TrainResult r = TrainEvaluator(
-      model, o, train, val, table, ctx.seed, device, ctx.checkpoints);
-  LOG(INFO) << "evaluator: kept epoch " << r.kept_epoch
-            << ", validation R@1/2/3 " << r.validation.r_precision[0] << "/"
-            << r.validation.r_precision[1] << "/" << r.validation.r_precision[2]
-            << " (pool " << r.validation.pool << ")";
+  return sizes;
+}
 
+// What training reads: the store, its vocabulary and the clips.
+struct EvaluatorData {
+  stages::MotionStore store;
+  text::WordVectors full;
+  WordTable table;
+  std::vector<EvaluatorClip> train, val;
+  int64_t skipped = 0;
+};
+
+void LoadEvaluatorData(const RunContext& ctx, EvaluatorData* d) {
+  const std::string store_path =
+      (ctx.InputDir("ingest") / "motions.h5").string();
+  d->store = stages::ReadMotionStore(store_path);
+  d->table = StoreVocabulary(d->store, d->full, store_path);
+  d->train = SplitClips(
+      d->store, stages::Split::kTrain, d->table, store_path, &d->skipped);
+  d->val = SplitClips(
+      d->store, stages::Split::kVal, d->table, store_path, &d->skipped);
+  if (d->train.size() < 2)
+    throw InputError(store_path, "train", "fewer than 2 training clips");
+  if (d->val.size() < 2)
+    LOG(WARNING) << "evaluator: fewer than 2 validation clips; the last "
+                    "epoch is kept and val_loss is null";
+}
+
+// Writes weights.h5 and train.json of a trained evaluator; returns the
+// stage's report.
+StageReport WriteTrained(const RunContext& ctx,
+                         const EvaluatorData& d,
+                         const Evaluator& model,
+                         int64_t parameters,
+                         const TrainResult& r) {
   WeightsExtras extras;
-  extras.mean.assign(store.mean.data(), store.mean.data() + store.mean.size());
-  extras.std.assign(store.std.data(), store.std.data() + store.std.size());
-  extras.words = table;
-  extras.source = "comand evaluator stage (trained, " + full.Source() + ")";
+  extras.mean.assign(d.store.mean.data(),
+                     d.store.mean.data() + d.store.mean.size());
+  extras.std.assign(d.store.std.data(),
+                    d.store.std.data() + d.store.std.size());
+  extras.words = d.table;
+  extras.source = "comand evaluator stage (trained, " + d.full.Source() + ")";
   SaveEvaluatorWeights((ctx.stage_dir / "weights.h5").string(), model, extras);
   const Json rp = {r.validation.r_precision[0],
                    r.validation.r_precision[1],
@@ -217,30 +222,55 @@ StageReport RunEvaluatorStage(const RunContext& ctx) {
                            {"best_val_loss", val_loss},
                            {"val_r_precision", rp},
                            {"val_pool", r.validation.pool},
-                           {"sizes", SizesJson(sizes)},
+                           {"sizes", SizesJson(model->sizes)},
                            {"parameters", parameters},
-                           {"train_clips", train.size()},
-                           {"val_clips", val.size()},
-                           {"skipped_clips", skipped},
-                           {"words", table.Size()},
+                           {"train_clips", d.train.size()},
+                           {"val_clips", d.val.size()},
+                           {"skipped_clips", d.skipped},
+                           {"words", d.table.Size()},
                            {"steps", r.steps}};
   WriteJson((ctx.stage_dir / "train.json").string(), train_json);
 
   StageReport report;
   report.outputs = {"weights.h5", "train.json"};
   report.num_items = r.steps;
-  report.num_skipped = skipped;
+  report.num_skipped = d.skipped;
   report.summary = {{"trained", true},
                     {"kept_epoch", r.kept_epoch},
                     {"val_loss", val_loss},
                     {"val_r_precision", rp},
                     {"val_pool", r.validation.pool},
                     {"parameters", parameters},
-                    {"train_clips", train.size()}};
+                    {"train_clips", d.train.size()}};
   const int64_t ran = r.steps - r.resumed_from_step;
   report.timing = {{"seconds_per_step", ran > 0 ? r.seconds / ran : 0.0},
                    {"resumed_from_step", r.resumed_from_step}};
   return report;
+}
+
+}  // namespace
+
+StageReport RunEvaluatorStage(const RunContext& ctx) {
+  const EvaluatorOptions o =
+      ReadEvaluatorOptions(ctx.config->Section("evaluator"));
+  if (!o.weights.empty()) return LoadConverted(ctx, o);
+  const torch::Device device =
+      torch_stages::ParseDevice(ctx.config_path, ctx.device);
+  EvaluatorData d;
+  LoadEvaluatorData(ctx, &d);
+  torch::manual_seed(ctx.seed);
+  Evaluator model(SizesOf(o, d.store.mean.size(), d.table.Dim()));
+  const int64_t parameters = CountParameters(model);
+  LOG(INFO) << "evaluator: " << parameters << " parameters, " << d.train.size()
+            << " training clips, " << d.val.size() << " validation clips, "
+            << d.table.Size() << " words";
+  const TrainResult r = TrainEvaluator(
+      model, o, d.train, d.val, d.table, ctx.seed, device, ctx.checkpoints);
+  LOG(INFO) << "evaluator: kept epoch " << r.kept_epoch
+            << ", validation R@1/2/3 " << r.validation.r_precision[0] << "/"
+            << r.validation.r_precision[1] << "/" << r.validation.r_precision[2]
+            << " (pool " << r.validation.pool << ")";
+  return WriteTrained(ctx, d, model, parameters, r);
 }
 
 }  // namespace comand::eval_torch

@@ -10,6 +10,7 @@
 #include <torch/types.h>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/frame_rate.h"
 #include "pipeline/core/hdf5_io.h"
 #include "pipeline/core/motion/recover.h"
 #include "stages/l2m/torch/l2m_stage.h"
@@ -24,7 +25,7 @@ namespace {
 namespace fs = std::filesystem;
 
 constexpr int kMotionDims = 67;
-constexpr int64_t kFramesPerLatent = 20;
+constexpr int64_t kFramesPerLatent = kFramesPerSecond;
 
 RowMatrixXf ToMatrix(const torch::Tensor& t) {
   const torch::Tensor c = t.to(torch::kCPU).to(torch::kFloat32).contiguous();

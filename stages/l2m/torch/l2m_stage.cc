@@ -9,6 +9,7 @@
 #include "pipeline/core/checkpoint.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/file_util.h"
+#include "pipeline/core/frame_rate.h"
 #include "pipeline/core/hdf5_io.h"
 #include "pipeline/core/json_io.h"
 #include "pipeline/engine/stage.h"
@@ -69,13 +70,13 @@ L2mBatch MakeBatch(const L2mData& d,
     if (clip.frames > max_frames) {
       crop.frames = max_frames;
       crop.latents = std::min(max_j, clip.latents);
-      const int64_t k_max =
-          std::max<int64_t>(0,
-                            std::min((clip.frames - max_frames) / 20,
-                                     clip.latents - crop.latents));
+      const int64_t k_max = std::max<int64_t>(
+          0,
+          std::min((clip.frames - max_frames) / kFramesPerSecond,
+                   clip.latents - crop.latents));
       const int64_t k =
           rng ? std::uniform_int_distribution<int64_t>(0, k_max)(*rng) : 0;
-      crop.frame0 = 20 * k;
+      crop.frame0 = kFramesPerSecond * k;
       crop.latent0 = k;
     }
     n_max = std::max(n_max, crop.frames);

@@ -8,6 +8,7 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/file_util.h"
+#include "pipeline/core/frame_rate.h"
 #include "pipeline/core/json_io.h"
 #include "pipeline/engine/stage.h"
 #include "stages/l2m/torch/l2m_stage.h"
@@ -41,12 +42,12 @@ std::vector<T2lClip> WithCaptions(const stages::MotionStore& store,
       CaptionTarget target;
       target.latents = c.latents;
       if (!(cap.start == 0 && cap.end == 0)) {
-        const int64_t a = static_cast<int64_t>(cap.start * 20);
+        const int64_t a = static_cast<int64_t>(cap.start * kFps);
         const int64_t b =
-            std::min<int64_t>(static_cast<int64_t>(cap.end * 20), c.frames);
+            std::min<int64_t>(static_cast<int64_t>(cap.end * kFps), c.frames);
         if (b - a < 40 || b - a >= 200) continue;
         target.latent0 =
-            std::min<int64_t>(c.latents - 1, std::llround(a / 20.0));
+            std::min<int64_t>(c.latents - 1, std::llround(a / kFps));
         target.latents = std::min<int64_t>(stages::NumLatents(b - a),
                                            c.latents - target.latent0);
       }
@@ -103,44 +104,67 @@ Batch MakeBatch(const LatentTable& table,
   return out;
 }
 
-}  // namespace
+// The stage's inputs: the latent table, the text backend and the captioned
+// training and validation clips.
+struct T2lData {
+  LatentTable table;
+  std::vector<T2lClip> train, val;
+};
 
-StageReport RunT2lStage(const RunContext& ctx) {
-  const stages::T2lOptions options =
-      stages::ReadT2lOptions(ctx.config->Section("t2l"));
-  const torch::Device device = ParseDevice(ctx.config_path, ctx.device);
+T2lData LoadT2lData(const RunContext& ctx, const T2lTextBackend& backend) {
   const stages::MotionStore store =
       stages::ReadMotionStore((ctx.InputDir("ingest") / "motions.h5").string());
   const std::string latents_path =
       (ctx.InputDir("latents") / "latents.h5").string();
-  const LatentTable table = ReadLatentTable(latents_path);
-  const T2lTextBackend backend(options);
-  const std::vector<T2lClip> train = WithCaptions(
-      store,
-      SelectClips(store, table, stages::Split::kTrain, latents_path),
-      backend);
-  const std::vector<T2lClip> val =
-      WithCaptions(store,
-                   SelectClips(store, table, stages::Split::kVal, latents_path),
-                   backend);
-  if (train.empty())
+  T2lData d{ReadLatentTable(latents_path), {}, {}};
+  for (const auto& [split, out] : {std::pair{stages::Split::kTrain, &d.train},
+                                   std::pair{stages::Split::kVal, &d.val}})
+    *out = WithCaptions(
+        store, SelectClips(store, d.table, split, latents_path), backend);
+  if (d.train.empty())
     throw InputError(ctx.config_path,
                      "t2l",
                      "no captioned training clips with 40 <= N < 200 frames");
-  if (val.empty())
+  if (d.val.empty())
     LOG(WARNING) << "t2l: no validation clips; the last epoch is kept";
+  return d;
+}
 
-  torch::manual_seed(ctx.seed);
-  T2lModel model(options, table.dim());
-  model->to(device);
-  const int64_t parameters = CountParameters(*model);
-  LOG(INFO) << "t2l: " << parameters << " parameters, " << train.size()
-            << " training clips, " << val.size() << " validation clips";
+// The mean masked smooth-L1 of the predicted latents over the validation
+// clips (weighted by valid latents); NaN without validation clips.
+double ValidationLoss(T2lModel& model,
+                      const T2lData& d,
+                      const T2lTextBackend& backend,
+                      int64_t batch_size,
+                      const torch::Device& device) {
+  if (d.val.empty()) return std::nan("");
+  double sum = 0, count = 0;
+  const auto bs = static_cast<size_t>(batch_size);
+  for (size_t s = 0; s < d.val.size(); s += bs) {
+    std::vector<int64_t> idx;
+    for (size_t i = s; i < std::min(d.val.size(), s + bs); ++i)
+      idx.push_back(static_cast<int64_t>(i));
+    const Batch b = MakeBatch(d.table, d.val, idx, backend, nullptr, device);
+    const double w = b.valid.sum().item<double>();
+    sum +=
+        w * MaskedSmoothL1(model->Predict(b.text, b.valid), b.latents, b.valid)
+                .item<double>();
+    count += w;
+  }
+  return sum / count;
+}
 
+// Trains `model` with the one training loop (stages/nn/train_loop.h).
+TrainLoopResult TrainT2l(const RunContext& ctx,
+                         const stages::T2lOptions& options,
+                         const T2lData& d,
+                         const T2lTextBackend& backend,
+                         T2lModel& model,
+                         const torch::Device& device) {
   TrainLoopSpec spec;
   spec.name = "t2l";
   spec.model = model.ptr();
-  spec.num_samples = static_cast<int64_t>(train.size());
+  spec.num_samples = static_cast<int64_t>(d.train.size());
   spec.batch_size = options.batch_size;
   spec.epochs = options.epochs;
   spec.steps = options.steps;
@@ -148,28 +172,22 @@ StageReport RunT2lStage(const RunContext& ctx) {
   spec.lr = options.lr;
   spec.weight_decay = options.weight_decay;
   spec.train_loss = [&](const std::vector<int64_t>& idx, std::mt19937_64* rng) {
-    const Batch b = MakeBatch(table, train, idx, backend, rng, device);
+    const Batch b = MakeBatch(d.table, d.train, idx, backend, rng, device);
     return model->Loss(b.text, b.latents, b.valid).total;
   };
-  spec.val_loss = [&]() -> double {
-    if (val.empty()) return std::nan("");
-    double sum = 0, count = 0;
-    const auto bs = static_cast<size_t>(options.batch_size);
-    for (size_t s = 0; s < val.size(); s += bs) {
-      std::vector<int64_t> idx;
-      for (size_t i = s; i < std::min(val.size(), s + bs); ++i)
-        idx.push_back(static_cast<int64_t>(i));
-      const Batch b = MakeBatch(table, val, idx, backend, nullptr, device);
-      const double w = b.valid.sum().item<double>();
-      sum += w *
-             MaskedSmoothL1(model->Predict(b.text, b.valid), b.latents, b.valid)
-                 .item<double>();
-      count += w;
-    }
-    return sum / count;
+  spec.val_loss = [&]() {
+    return ValidationLoss(model, d, backend, options.batch_size, device);
   };
-  const TrainLoopResult r = RunTrainLoop(spec, ctx.checkpoints);
+  return RunTrainLoop(spec, ctx.checkpoints);
+}
 
+// Writes model.pt, model.json and train.json; returns the stage's report.
+StageReport WriteT2l(const RunContext& ctx,
+                     const stages::T2lOptions& options,
+                     const T2lData& d,
+                     T2lModel& model,
+                     int64_t parameters,
+                     const TrainLoopResult& r) {
   model->to(torch::kCPU);
   const std::string out = (ctx.stage_dir / "model.pt").string();
   const std::string tmp = TempPathFor(out);
@@ -179,11 +197,11 @@ StageReport RunT2lStage(const RunContext& ctx) {
   const Json train_json = {{"epochs", r.epochs},
                            {"kept_epoch", r.kept_epoch},
                            {"parameters", parameters},
-                           {"train_clips", train.size()},
-                           {"val_clips", val.size()},
+                           {"train_clips", d.train.size()},
+                           {"val_clips", d.val.size()},
                            {"steps", r.total_steps},
                            {"steps_per_epoch", r.steps_per_epoch},
-                           {"latent_dim", table.dim()},
+                           {"latent_dim", d.table.dim()},
                            {"text_features", options.text_features},
                            {"val_loss_kind", "SL1(D(E_txt(text)), l) masked"}};
   WriteJson((ctx.stage_dir / "train.json").string(), train_json);
@@ -197,10 +215,29 @@ StageReport RunT2lStage(const RunContext& ctx) {
                     {"first_train_loss", r.epochs.front()["train_loss"]},
                     {"kept_epoch", r.kept_epoch},
                     {"parameters", parameters},
-                    {"train_clips", train.size()}};
+                    {"train_clips", d.train.size()}};
   report.timing = {{"seconds_per_step", r.seconds_per_step},
                    {"resumed_from_step", r.resumed_from_step}};
   return report;
+}
+
+}  // namespace
+
+StageReport RunT2lStage(const RunContext& ctx) {
+  const stages::T2lOptions options =
+      stages::ReadT2lOptions(ctx.config->Section("t2l"));
+  const torch::Device device = ParseDevice(ctx.config_path, ctx.device);
+  const T2lTextBackend backend(options);
+  const T2lData d = LoadT2lData(ctx, backend);
+
+  torch::manual_seed(ctx.seed);
+  T2lModel model(options, d.table.dim());
+  model->to(device);
+  const int64_t parameters = CountParameters(*model);
+  LOG(INFO) << "t2l: " << parameters << " parameters, " << d.train.size()
+            << " training clips, " << d.val.size() << " validation clips";
+  const TrainLoopResult r = TrainT2l(ctx, options, d, backend, model, device);
+  return WriteT2l(ctx, options, d, model, parameters, r);
 }
 
 }  // namespace comand::torch_stages
