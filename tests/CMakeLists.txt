@@ -144,6 +144,7 @@ comand_add_test(NAME comand_pipeline_tests LABEL pipeline
     pipeline/cli/motion_command_test.cc
     pipeline/engine/code_version_test.cc
     pipeline/engine/kill_resume_test.cc
+    pipeline/engine/registry_test.cc
     pipeline/engine/runner_test.cc
   DEPS comand_fake_stages comand_stages comand_testing_data comand_ik comand_eval)
 add_dependencies(comand_pipeline_tests comand comand_fake_pipeline)

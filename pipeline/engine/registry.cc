@@ -112,9 +112,9 @@ std::unique_ptr<Stage> MakeSpecStage(const StageTableRow& row,
   return std::make_unique<SpecStage>(row, config);
 }
 
-Registry DefaultRegistry() {
+Registry RegistryFromTable(const std::vector<StageTableRow>& table) {
   std::vector<StageEntry> entries;
-  for (const StageTableRow& row : StageTable()) {
+  for (const StageTableRow& row : table) {
     const StageSpec& spec = row.spec;
     CHECK(spec.params != nullptr) << spec.name << ": StageSpec has no params";
     CHECK(spec.memory != nullptr)
@@ -127,5 +127,7 @@ Registry DefaultRegistry() {
   }
   return Registry(std::move(entries));
 }
+
+Registry DefaultRegistry() { return RegistryFromTable(StageTable()); }
 
 }  // namespace comand

@@ -49,10 +49,14 @@ class Registry {
 std::unique_ptr<Stage> MakeSpecStage(const StageTableRow& row,
                                      const Config& config);
 
+// The registry of `table`'s stages, in its order. Aborts (a build error
+// caught at start-up) when a row lacks its params or memory function, or a
+// torch-free row its Run().
+Registry RegistryFromTable(const std::vector<StageTableRow>& table);
+
 // The COMAND graph: ingest → windows → pae → latents → clusters, l2m, t2l →
-// generate → ik → evaluator → evaluate → report, from StageTable(). Aborts
-// (a build error caught at start-up) when a row lacks its params or memory
-// function, or names a folder other than its own.
+// generate → ik → evaluator → evaluate → report: RegistryFromTable of the
+// generated StageTable().
 Registry DefaultRegistry();
 
 }  // namespace comand

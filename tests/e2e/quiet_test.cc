@@ -3,6 +3,7 @@
 // a terminal prints no progress line and no info line from any stage, while
 // the same run without -q prints both.
 
+#include <regex>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -36,10 +37,16 @@ TEST(Quiet, QuietRunPrintsNoProgressFromAnyStage) {
   ASSERT_NE(normal.find("pae ["), std::string::npos) << normal;
   ASSERT_NE(normal.find("=== latents ==="), std::string::npos) << normal;
   const std::string quiet = RunOnTerminal(Args("-q", work));
-  // ... and gone with it: nothing at all is printed by a clean quiet run.
+  // ... and gone with it: only warnings and errors remain (glog's W and E
+  // lines; this tiny run warns that it has no validation motions).
   for (const char* line : {"ingest [", "pae [", "latents [", "===", "steps"})
     EXPECT_EQ(quiet.find(line), std::string::npos) << line << "\n" << quiet;
-  EXPECT_EQ(quiet.find_first_not_of(" \r\n"), std::string::npos) << quiet;
+  EXPECT_FALSE(std::regex_search(
+      quiet, std::regex("(^|\n)(\x1b\\[[0-9;]*m)?I[0-9]{8} ")))
+      << quiet;
+  EXPECT_TRUE(std::regex_search(
+      normal, std::regex("(^|\n)(\x1b\\[[0-9;]*m)?I[0-9]{8} ")))
+      << normal;
 }
 
 }  // namespace

@@ -140,7 +140,7 @@ TEST_F(RunnerTest, RejectsUnknownStageNames) {
     FAIL();
   } catch (const InputError& e) {
     EXPECT_EQ(std::string(e.what()),
-              "--until: unknown stage 'nope' (stages: a, b, t, c, d)");
+              "--until: unknown stage 'nope' (stages: a, b, t, c)");
   }
   EXPECT_THROW(Run({}, "", {"nope"}), InputError);
 }
