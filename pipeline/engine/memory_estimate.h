@@ -142,6 +142,24 @@ inline int64_t TransformerParameters(int64_t layers,
   return layers * (4 * width * width + 2 * width * ff);
 }
 
+// L2M and T2L: two encoders and a decoder of `num_layers` each (3 stacks),
+// trained on `batch` sequences of `length`.
+inline int64_t DualTransformerTrainingBytes(int64_t num_layers,
+                                            int64_t width,
+                                            int64_t ff,
+                                            int64_t heads,
+                                            int64_t batch,
+                                            int64_t length) {
+  const int64_t layers = 3 * num_layers;
+  return TransformerTrainingBytes(TransformerParameters(layers, width, ff),
+                                  batch,
+                                  length,
+                                  layers,
+                                  width,
+                                  ff,
+                                  heads);
+}
+
 // The shape of dataset `name` in the HDF5 file `path`, read from the file's
 // metadata only; empty when the file or dataset cannot be read (the stage
 // itself reports that problem when it runs).

@@ -15,18 +15,14 @@ Json Params(const Config& c) {
 int64_t Memory(const RunContext& ctx) {
   const stages::L2mOptions o =
       stages::ReadL2mOptions(ctx.config->Section("l2m"));
-  const int64_t layers = 3 * o.num_layers;
   const int64_t store = memory::StoreBytes(
       memory::StoreFrames((ctx.InputDir("ingest") / "motions.h5").string()));
-  return store +
-         memory::TransformerTrainingBytes(
-             memory::TransformerParameters(layers, o.model_dim, o.ff_dim),
-             o.batch_size,
-             o.max_frames,
-             layers,
-             o.model_dim,
-             o.ff_dim,
-             o.num_heads);
+  return store + memory::DualTransformerTrainingBytes(o.num_layers,
+                                                      o.model_dim,
+                                                      o.ff_dim,
+                                                      o.num_heads,
+                                                      o.batch_size,
+                                                      o.max_frames);
 }
 
 bool Checkpoints(const Config&) { return true; }

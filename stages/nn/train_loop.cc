@@ -385,4 +385,36 @@ TrainLoopResult RunTrainLoop(const TrainLoopSpec& spec,
   return loop.Run();
 }
 
+Json TrainHistoryJson(const TrainLoopResult& r,
+                      int64_t parameters,
+                      int64_t train_clips,
+                      int64_t val_clips) {
+  return {{"epochs", r.epochs},
+          {"kept_epoch", r.kept_epoch},
+          {"parameters", parameters},
+          {"train_clips", train_clips},
+          {"val_clips", val_clips},
+          {"steps", r.total_steps},
+          {"steps_per_epoch", r.steps_per_epoch}};
+}
+
+StageReport TrainedStageReport(const TrainLoopResult& r,
+                               int64_t parameters,
+                               int64_t train_clips,
+                               std::vector<std::string> outputs) {
+  StageReport report;
+  report.outputs = std::move(outputs);
+  report.num_items = r.total_steps;
+  const Json& last = r.epochs.back();
+  report.summary = {{"final_train_loss", last["train_loss"]},
+                    {"final_val_loss", last["val_loss"]},
+                    {"first_train_loss", r.epochs.front()["train_loss"]},
+                    {"kept_epoch", r.kept_epoch},
+                    {"parameters", parameters},
+                    {"train_clips", train_clips}};
+  report.timing = {{"seconds_per_step", r.seconds_per_step},
+                   {"resumed_from_step", r.resumed_from_step}};
+  return report;
+}
+
 }  // namespace comand::torch_stages

@@ -55,6 +55,7 @@
 
 #include "pipeline/core/checkpoint.h"
 #include "pipeline/core/json_io.h"
+#include "pipeline/engine/stage.h"
 
 namespace comand::torch_stages {
 
@@ -159,5 +160,21 @@ int64_t StepsPerEpoch(const TrainLoopSpec& spec);
 // mode.
 TrainLoopResult RunTrainLoop(const TrainLoopSpec& spec,
                              CheckpointStore* checkpoints);
+
+// The train.json entries of a stage that trained one network with this loop
+// (epochs, kept_epoch, steps, steps_per_epoch, parameters, train_clips,
+// val_clips); the stage adds its own.
+Json TrainHistoryJson(const TrainLoopResult& r,
+                      int64_t parameters,
+                      int64_t train_clips,
+                      int64_t val_clips);
+
+// The StageReport of such a stage: `outputs`, the steps as items, the loss
+// summary (first and final train loss, final validation loss, kept epoch,
+// parameters, train_clips) and the time per step.
+StageReport TrainedStageReport(const TrainLoopResult& r,
+                               int64_t parameters,
+                               int64_t train_clips,
+                               std::vector<std::string> outputs);
 
 }  // namespace comand::torch_stages

@@ -19,21 +19,17 @@ Json Params(const Config& c) {
 int64_t Memory(const RunContext& ctx) {
   const stages::T2lOptions o =
       stages::ReadT2lOptions(ctx.config->Section("t2l"));
-  const int64_t layers = 3 * o.num_layers;
   const bool table = o.text_features == "word_vectors";
   const int64_t fixed =
       memory::StoreBytes(memory::StoreFrames(
           (ctx.InputDir("ingest") / "motions.h5").string())) +
       (table ? 2 * memory::FileBytes(text::DefaultWordVectorsPath()) : 0);
-  return fixed +
-         memory::TransformerTrainingBytes(
-             memory::TransformerParameters(layers, o.model_dim, o.ff_dim),
-             o.batch_size,
-             kMaxSequence,
-             layers,
-             o.model_dim,
-             o.ff_dim,
-             o.num_heads);
+  return fixed + memory::DualTransformerTrainingBytes(o.num_layers,
+                                                      o.model_dim,
+                                                      o.ff_dim,
+                                                      o.num_heads,
+                                                      o.batch_size,
+                                                      kMaxSequence);
 }
 
 bool Checkpoints(const Config&) { return true; }

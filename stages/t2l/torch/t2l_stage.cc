@@ -194,31 +194,18 @@ StageReport WriteT2l(const RunContext& ctx,
   torch::save(model, tmp);
   CommitFile(tmp, out);
   WriteJson((ctx.stage_dir / "model.json").string(), T2lModelJson(model));
-  const Json train_json = {{"epochs", r.epochs},
-                           {"kept_epoch", r.kept_epoch},
-                           {"parameters", parameters},
-                           {"train_clips", d.train.size()},
-                           {"val_clips", d.val.size()},
-                           {"steps", r.total_steps},
-                           {"steps_per_epoch", r.steps_per_epoch},
-                           {"latent_dim", d.table.dim()},
-                           {"text_features", options.text_features},
-                           {"val_loss_kind", "SL1(D(E_txt(text)), l) masked"}};
-  WriteJson((ctx.stage_dir / "train.json").string(), train_json);
-
-  StageReport report;
-  report.outputs = {"model.pt", "model.json", "train.json"};
-  report.num_items = r.total_steps;
-  const Json& last = r.epochs.back();
-  report.summary = {{"final_train_loss", last["train_loss"]},
-                    {"final_val_loss", last["val_loss"]},
-                    {"first_train_loss", r.epochs.front()["train_loss"]},
-                    {"kept_epoch", r.kept_epoch},
-                    {"parameters", parameters},
-                    {"train_clips", d.train.size()}};
-  report.timing = {{"seconds_per_step", r.seconds_per_step},
-                   {"resumed_from_step", r.resumed_from_step}};
-  return report;
+  Json train = TrainHistoryJson(r,
+                                parameters,
+                                static_cast<int64_t>(d.train.size()),
+                                static_cast<int64_t>(d.val.size()));
+  train["latent_dim"] = d.table.dim();
+  train["text_features"] = options.text_features;
+  train["val_loss_kind"] = "SL1(D(E_txt(text)), l) masked";
+  WriteJson((ctx.stage_dir / "train.json").string(), train);
+  return TrainedStageReport(r,
+                            parameters,
+                            static_cast<int64_t>(d.train.size()),
+                            {"model.pt", "model.json", "train.json"});
 }
 
 }  // namespace
