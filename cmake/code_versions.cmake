@@ -10,6 +10,8 @@
 #
 # Inputs: SOURCE_DIR, MANIFEST, OUT_VERSIONS, OUT_ABI, ABI_HEADERS, ABI_SALT.
 
+cmake_policy(SET CMP0057 NEW)  # if(... IN_LIST ...) in this -P script
+
 file(STRINGS ${MANIFEST} lines)
 set(stages)
 foreach(line ${lines})
