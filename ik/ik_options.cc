@@ -2,69 +2,69 @@
 
 namespace comand::ik {
 
+const OptionList<IkOptions>& IkOptionFields() {
+  using O = IkOptions;
+  static const OptionList<O> list =
+      OptionList<O>()
+          .Add(COMAND_OPTION(O, method, "analytic: no fit at all")
+                   .OneOf({"ceres", "analytic"}))
+          .Add(COMAND_OPTION(O,
+                             position_weight,
+                             "1/m: joint position residual FK - target")
+                   .Gt(0))
+          .Add(COMAND_OPTION(O,
+                             rotation_smoothness_weight,
+                             "per unit quaternion: second difference of "
+                             "every local joint rotation")
+                   .Ge(0))
+          .Add(COMAND_OPTION(O,
+                             root_smoothness_weight,
+                             "1/m: second difference of the root position")
+                   .Ge(0))
+          .Add(COMAND_OPTION(O,
+                             twist_weight,
+                             "per unit quaternion: twist prior about each "
+                             "rest bone axis, held at the analytic IK's")
+                   .Gt(0))
+          .Add(COMAND_OPTION(O, loss, "robust loss on position residuals")
+                   .OneOf({"none", "huber", "cauchy"}))
+          .Add(COMAND_OPTION(
+                   O, loss_scale, "m: where the robust loss starts to bend")
+                   .Gt(0))
+          .Add(COMAND_OPTION(O,
+                             max_iterations,
+                             "Levenberg-Marquardt iterations per sequence")
+                   .Ge(0))
+          .Add(COMAND_OPTION(
+                   O, function_tolerance, "Ceres: relative cost decrease")
+                   .Ge(0))
+          .Add(COMAND_OPTION(
+                   O, gradient_tolerance, "Ceres: max-norm of the gradient")
+                   .Ge(0))
+          .Add(
+              COMAND_OPTION(O, parameter_tolerance, "Ceres: relative step size")
+                  .Ge(0))
+          .Add(COMAND_OPTION(O,
+                             linear_solver,
+                             "Ceres linear solver (SuiteSparse when built in, "
+                             "else Eigen)")
+                   .OneOf({"sparse_normal_cholesky", "cgnr"}))
+          .Add(COMAND_OPTION(
+                   O, foot_threshold, "m^2: contacts of the 263-d features")
+                   .Gt(0));
+  return list;
+}
+
+std::vector<OptionDoc> IkOptionDocs() { return IkOptionFields().Docs("ik"); }
+
 void IkOptions::Check(const ConfigNode& n) const {
-  CheckOneOf(n, "method", method, {"ceres", "analytic"});
-  CheckGt(n, "position_weight", position_weight, 0);
-  CheckGe(n, "rotation_smoothness_weight", rotation_smoothness_weight, 0);
-  CheckGe(n, "root_smoothness_weight", root_smoothness_weight, 0);
-  CheckGt(n, "twist_weight", twist_weight, 0);
-  CheckOneOf(n, "loss", loss, {"none", "huber", "cauchy"});
-  CheckGt(n, "loss_scale", loss_scale, 0);
-  CheckGe(n, "max_iterations", max_iterations, 0);
-  CheckGe(n, "function_tolerance", function_tolerance, 0);
-  CheckGe(n, "gradient_tolerance", gradient_tolerance, 0);
-  CheckGe(n, "parameter_tolerance", parameter_tolerance, 0);
-  CheckOneOf(
-      n, "linear_solver", linear_solver, {"sparse_normal_cholesky", "cgnr"});
-  CheckGt(n, "foot_threshold", foot_threshold, 0);
+  IkOptionFields().CheckRanges(*this, n);
 }
 
 IkOptions ReadIkOptions(const ConfigNode& n) {
-  IkOptions o;
-  n.Read("method", &o.method);
-  n.Read("position_weight", &o.position_weight);
-  n.Read("rotation_smoothness_weight", &o.rotation_smoothness_weight);
-  n.Read("root_smoothness_weight", &o.root_smoothness_weight);
-  n.Read("twist_weight", &o.twist_weight);
-  n.Read("loss", &o.loss);
-  n.Read("loss_scale", &o.loss_scale);
-  n.Read("max_iterations", &o.max_iterations);
-  n.Read("function_tolerance", &o.function_tolerance);
-  n.Read("gradient_tolerance", &o.gradient_tolerance);
-  n.Read("parameter_tolerance", &o.parameter_tolerance);
-  n.Read("linear_solver", &o.linear_solver);
-  n.Read("foot_threshold", &o.foot_threshold);
-  n.RejectUnknownKeys({"method",
-                       "position_weight",
-                       "rotation_smoothness_weight",
-                       "root_smoothness_weight",
-                       "twist_weight",
-                       "loss",
-                       "loss_scale",
-                       "max_iterations",
-                       "function_tolerance",
-                       "gradient_tolerance",
-                       "parameter_tolerance",
-                       "linear_solver",
-                       "foot_threshold"});
-  o.Check(n);
-  return o;
+  return IkOptionFields().Read(n);
 }
 
-Json IkOptions::ToJson() const {
-  return {{"method", method},
-          {"position_weight", position_weight},
-          {"rotation_smoothness_weight", rotation_smoothness_weight},
-          {"root_smoothness_weight", root_smoothness_weight},
-          {"twist_weight", twist_weight},
-          {"loss", loss},
-          {"loss_scale", loss_scale},
-          {"max_iterations", max_iterations},
-          {"function_tolerance", function_tolerance},
-          {"gradient_tolerance", gradient_tolerance},
-          {"parameter_tolerance", parameter_tolerance},
-          {"linear_solver", linear_solver},
-          {"foot_threshold", foot_threshold}};
-}
+Json IkOptions::ToJson() const { return IkOptionFields().ToJson(*this); }
 
 }  // namespace comand::ik

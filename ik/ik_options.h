@@ -4,9 +4,11 @@
 // weight² × residual².
 
 #include <string>
+#include <vector>
 
 #include "pipeline/core/config.h"
 #include "pipeline/core/json_io.h"
+#include "pipeline/core/options.h"
 
 namespace comand::ik {
 
@@ -43,5 +45,8 @@ struct IkOptions {
 // rejected, then Check(). ReadIkOptions(ConfigNode::Detached("...")) gives
 // the checked defaults.
 IkOptions ReadIkOptions(const ConfigNode& node);
+// The fields of the `ik` section.
+const OptionList<IkOptions>& IkOptionFields();
+std::vector<OptionDoc> IkOptionDocs();
 
 }  // namespace comand::ik

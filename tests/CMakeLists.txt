@@ -22,6 +22,7 @@ comand_add_test(NAME comand_core_tests LABEL core
     pipeline/core/file_util_test.cc
     pipeline/core/hdf5_io_test.cc
     pipeline/core/npy_io_test.cc
+    pipeline/core/options_test.cc
     pipeline/core/progress_test.cc
   DEPS comand_core)
 
@@ -120,6 +121,7 @@ comand_add_test(NAME comand_stages_tests LABEL stages
     stages/ingest/ingest_test.cc
     stages/ingest/splits_test.cc
     stages/report/report_test.cc
+    stages/stage_options_test.cc
     stages/windows/windows_test.cc
   DEPS comand_stages comand_engine comand_testing_data)
 
@@ -139,6 +141,7 @@ comand_add_test(NAME comand_pipeline_tests LABEL pipeline
     e2e/quiet_test.cc
     e2e/smoke_gates_test.cc
     pipeline/cli/command_test.cc
+    pipeline/cli/config_command_test.cc
     pipeline/cli/ik_command_test.cc
     pipeline/cli/metrics_command_test.cc
     pipeline/cli/motion_command_test.cc

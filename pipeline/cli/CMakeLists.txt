@@ -2,6 +2,7 @@
 comand_add_library(NAME comand_cli
   SRCS
     cli.cc
+    config_command.cc
     embed_command.cc
     graph_commands.cc
     ik_command.cc

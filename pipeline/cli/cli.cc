@@ -28,6 +28,7 @@ int RunCommand(int argc, char** argv) {
   AddIkCommand(&app);
   AddMetricsCommand(&app);
   AddEmbedCommand(&app);
+  AddConfigCommand(&app);
   AddTorchInfoCommand(&app);
   try {
     app.parse(argc, argv);

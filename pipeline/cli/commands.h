@@ -18,6 +18,7 @@ void AddSynthesisCommands(CLI::App* app);  // generate, compose
 void AddIkCommand(CLI::App* app);          // ik (ik_command.cc)
 void AddMetricsCommand(CLI::App* app);     // metrics (metrics_command.cc)
 void AddEmbedCommand(CLI::App* app);       // embed (embed_command.cc)
+void AddConfigCommand(CLI::App* app);      // config (config_command.cc)
 
 void AddTorchInfoCommand(CLI::App* app);  // torch-info
 

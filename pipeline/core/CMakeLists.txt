@@ -3,6 +3,7 @@ comand_add_library(NAME comand_core
   SRCS
     checkpoint.cc
     config.cc
+    options.cc
     error.cc
     file_util.cc
     hdf5_io.cc

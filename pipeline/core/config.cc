@@ -7,6 +7,7 @@
 #include <sstream>
 
 #include "pipeline/core/error.h"
+#include "pipeline/core/options.h"
 
 namespace comand {
 namespace {
@@ -312,20 +313,44 @@ void Config::ApplySet(const std::string& assignment) {
   (*overrides_)[key] = flag;
 }
 
+namespace {
+
+const OptionList<GlobalOptions>& GlobalOptionFields() {
+  using O = GlobalOptions;
+  static const OptionList<O> list =
+      OptionList<O>()
+          .Add(COMAND_OPTION(O, device, "libtorch device of the torch stages")
+                   .Documented("cpu | cuda | cuda:N"))
+          .Add(COMAND_OPTION(
+                   O, threads, "0: all cores (libtorch, OpenMP and BLAS)")
+                   .Ge(0))
+          .Add(COMAND_OPTION(O, seed, "base of every seed in the run"))
+          .Add(COMAND_OPTION(O,
+                             memory_limit_mb,
+                             "MiB of resident memory the run may use; 0: no "
+                             "limit")
+                   .Ge(0))
+          .Checked([](const O& o, const ConfigNode& root) {
+            GlobalOptionFields().CheckRanges(o, root);
+            if (o.device != "cpu" && o.device.rfind("cuda", 0) != 0) {
+              throw InputError(
+                  root.SourceOf("device"),
+                  "device",
+                  "expected cpu, cuda or cuda:N, got '" + o.device + "'");
+            }
+          });
+  return list;
+}
+
+}  // namespace
+
+std::vector<OptionDoc> GlobalOptionDocs() {
+  return GlobalOptionFields().Docs("");
+}
+
 void Config::ReadGlobals() {
-  const ConfigNode root = Root();
-  root.Read("device", &global_.device);
-  root.Read("threads", &global_.threads);
-  root.Read("seed", &global_.seed);
-  root.Read("memory_limit_mb", &global_.memory_limit_mb);
-  CheckGe(root, "threads", global_.threads, 0);
-  CheckGe(root, "memory_limit_mb", global_.memory_limit_mb, 0);
-  if (global_.device != "cpu" && global_.device.rfind("cuda", 0) != 0) {
-    throw InputError(
-        root.SourceOf("device"),
-        "device",
-        "expected cpu, cuda or cuda:N, got '" + global_.device + "'");
-  }
+  // The root holds the stage sections too: RejectUnknownSections checks it.
+  GlobalOptionFields().Read(Root(), &global_, /*reject_unknown=*/false);
 }
 
 std::string Config::name() const {
@@ -342,8 +367,7 @@ ConfigNode Config::Section(const std::string& name) const {
 
 void Config::RejectUnknownSections(
     const std::vector<std::string>& sections) const {
-  std::vector<std::string> allowed = {
-      "device", "threads", "seed", "memory_limit_mb"};
+  std::vector<std::string> allowed = GlobalOptionFields().Keys();
   allowed.insert(allowed.end(), sections.begin(), sections.end());
   Root().RejectUnknownKeys(allowed);
 }

@@ -79,6 +79,11 @@ struct GlobalOptions {
   int64_t memory_limit_mb = 0;
 };
 
+// The documentation rows of the top-level keys (pipeline/core/options.h;
+// section ""), from the same field list the config reads them with.
+struct OptionDoc;
+std::vector<OptionDoc> GlobalOptionDocs();
+
 // A loaded config file with --set overrides applied.
 class Config {
  public:

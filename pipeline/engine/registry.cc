@@ -119,6 +119,8 @@ Registry DefaultRegistry() {
     CHECK(spec.params != nullptr) << spec.name << ": StageSpec has no params";
     CHECK(spec.memory != nullptr)
         << spec.name << ": StageSpec has no memory estimate";
+    CHECK(spec.docs != nullptr)
+        << spec.name << ": StageSpec has no option docs";
     CHECK(row.torch || row.run != nullptr) << spec.name << ": no Run()";
     entries.push_back(
         {spec.name, spec.inputs, row.torch, [row](const Config& config) {

@@ -15,6 +15,7 @@
 
 #include "pipeline/core/config.h"
 #include "pipeline/core/json_io.h"
+#include "pipeline/core/options.h"
 
 namespace comand {
 
@@ -76,6 +77,11 @@ struct StageSpec {
   // Whether the stage keeps training checkpoints under `config`
   // (RunContext::checkpoints); null: never.
   bool (*checkpoints)(const Config& config) = nullptr;
+  // The documentation rows of the stage's config keys (`comand config`,
+  // docs/config.md), from its option field list (pipeline/core/options.h);
+  // NoOptionDocs for a stage without keys of its own. Required: a stage
+  // without one is refused at start-up (Registry).
+  std::vector<OptionDoc> (*docs)() = nullptr;
 };
 
 // Defines stage::NAME::Run() (declared in stages/NAME/NAME_stage.h) as a

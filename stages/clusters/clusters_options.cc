@@ -2,46 +2,39 @@
 
 namespace comand::clusters {
 
+const OptionList<ClustersOptions>& ClustersOptionFields() {
+  using O = ClustersOptions;
+  static const OptionList<O> list =
+      OptionList<O>()
+          .Embed(&O::kmeans, KMeansOptionFields())  // k, n_init, max_iter, tol
+          .Add(COMAND_OPTION(O, features, "what is clustered")
+                   .OneOf({"afb", "afb_phase", "pca_raw", "mean_std"}))
+          .Add(COMAND_OPTION(O,
+                             subset,
+                             "motions clustered: all, those of 2-4 s, or "
+                             "auto (by source, models.md §6)")
+                   .OneOf({"auto", "all", "paper_2to4s"}))
+          .Add(COMAND_OPTION(
+              O, ablation, "also score the other feature choices"))
+          .Add(COMAND_OPTION(O, perplexity, "t-SNE perplexity").Gt(1))
+          .Add(COMAND_OPTION(O, tsne_iterations, "t-SNE gradient steps").Gt(0));
+  return list;
+}
+
+std::vector<OptionDoc> ClustersOptionDocs() {
+  return ClustersOptionFields().Docs("clusters");
+}
+
 void ClustersOptions::Check(const ConfigNode& n) const {
-  kmeans.Check(n);
-  CheckOneOf(
-      n, "features", features, {"afb", "afb_phase", "pca_raw", "mean_std"});
-  CheckOneOf(n, "subset", subset, {"auto", "all", "paper_2to4s"});
-  CheckGt(n, "perplexity", perplexity, 1);
-  CheckGt(n, "tsne_iterations", tsne_iterations, 0);
+  ClustersOptionFields().CheckRanges(*this, n);
 }
 
 ClustersOptions ReadClustersOptions(const ConfigNode& n) {
-  ClustersOptions o;
-  o.kmeans = ReadKMeansOptions(n);  // k, n_init, max_iter, tol
-  n.Read("features", &o.features);
-  n.Read("subset", &o.subset);
-  n.Read("ablation", &o.ablation);
-  n.Read("perplexity", &o.perplexity);
-  n.Read("tsne_iterations", &o.tsne_iterations);
-  n.RejectUnknownKeys({"k",
-                       "n_init",
-                       "max_iter",
-                       "tol",
-                       "features",
-                       "subset",
-                       "ablation",
-                       "perplexity",
-                       "tsne_iterations"});
-  o.Check(n);
-  return o;
+  return ClustersOptionFields().Read(n);
 }
 
 Json ClustersOptions::ToJson() const {
-  return {{"k", kmeans.k},
-          {"n_init", kmeans.n_init},
-          {"max_iter", kmeans.max_iter},
-          {"tol", kmeans.tol},
-          {"features", features},
-          {"subset", subset},
-          {"ablation", ablation},
-          {"perplexity", perplexity},
-          {"tsne_iterations", tsne_iterations}};
+  return ClustersOptionFields().ToJson(*this);
 }
 
 }  // namespace comand::clusters

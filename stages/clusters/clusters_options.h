@@ -4,9 +4,11 @@
 // the stage's own.
 
 #include <string>
+#include <vector>
 
 #include "pipeline/core/config.h"
 #include "pipeline/core/json_io.h"
+#include "pipeline/core/options.h"
 #include "stages/kmeans/kmeans.h"
 
 namespace comand::clusters {
@@ -27,5 +29,8 @@ struct ClustersOptions {
   Json ToJson() const;
 };
 ClustersOptions ReadClustersOptions(const ConfigNode& node);
+// The fields of the `clusters` section (the k-means keys first).
+const OptionList<ClustersOptions>& ClustersOptionFields();
+std::vector<OptionDoc> ClustersOptionDocs();
 
 }  // namespace comand::clusters

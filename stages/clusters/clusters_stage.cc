@@ -443,7 +443,12 @@ int64_t Memory(const RunContext& ctx) {
 }  // namespace
 
 StageSpec Spec() {
-  return {"clusters", {"ingest", "latents"}, Params, Memory, nullptr};
+  return {"clusters",
+          {"ingest", "latents"},
+          Params,
+          Memory,
+          nullptr,
+          ::comand::clusters::ClustersOptionDocs};
 }
 
 StageReport Run(const RunContext& ctx) {

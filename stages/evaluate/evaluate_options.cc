@@ -2,34 +2,66 @@
 
 namespace comand::evaluate {
 
+const OptionList<MultiActionOptions>& MultiActionOptionFields() {
+  using O = MultiActionOptions;
+  static const OptionList<O> list =
+      OptionList<O>()
+          .Add(COMAND_OPTION_KEY(O,
+                                 enabled,
+                                 "multiaction",
+                                 "score composed 2- and 3-action sequences"))
+          .Add(COMAND_OPTION_KEY(O,
+                                 sequences,
+                                 "multiaction_sequences",
+                                 "composed sequences per setting")
+                   .Ge(1))
+          .Add(COMAND_OPTION_KEY(O,
+                                 min_share,
+                                 "multiaction_min_share",
+                                 "a cluster is an action when this share of "
+                                 "its windows carries one label")
+                   .Ge(0)
+                   .Le(1))
+          .Add(COMAND_OPTION(O, classifier_steps, "action classifier steps")
+                   .Ge(1))
+          .Add(
+              COMAND_OPTION(O, classifier_hidden, "action classifier GRU width")
+                  .Ge(1));
+  return list;
+}
+
+const OptionList<EvaluateOptions>& EvaluateOptionFields() {
+  using O = EvaluateOptions;
+  static const OptionList<O> list =
+      OptionList<O>()
+          .Add(COMAND_OPTION(O, replications, "whole procedure repeated (§5.8)")
+                   .Ge(1))
+          .Add(COMAND_OPTION(O,
+                             crops_per_item,
+                             "visits of each test item per pass (§11.2)")
+                   .Ge(1))
+          .Add(COMAND_OPTION(
+                   O, batch_size, "evaluator batch (does not change numbers)")
+                   .Ge(1)
+                   .NotParam())
+          .EmbedAs(&O::multiaction, MultiActionOptionFields(), "multiaction");
+  return list;
+}
+
+std::vector<OptionDoc> EvaluateOptionDocs() {
+  return EvaluateOptionFields().Docs("evaluate");
+}
+
+Json MultiActionOptions::ToJson() const {
+  return MultiActionOptionFields().ToJson(*this, /*by_name=*/true);
+}
+
+Json EvaluateOptions::ToJson() const {
+  return EvaluateOptionFields().ToJson(*this);
+}
+
 EvaluateOptions ReadEvaluateOptions(const ConfigNode& n) {
-  EvaluateOptions o;
-  n.Read("replications", &o.replications);
-  n.Read("crops_per_item", &o.crops_per_item);
-  n.Read("batch_size", &o.batch_size);
-  MultiActionOptions& m = o.multiaction;
-  n.Read("multiaction", &m.enabled);
-  n.Read("multiaction_sequences", &m.sequences);
-  n.Read("multiaction_min_share", &m.min_share);
-  n.Read("classifier_steps", &m.classifier_steps);
-  n.Read("classifier_hidden", &m.classifier_hidden);
-  n.RejectUnknownKeys({"replications",
-                       "crops_per_item",
-                       "batch_size",
-                       "multiaction",
-                       "multiaction_sequences",
-                       "multiaction_min_share",
-                       "classifier_steps",
-                       "classifier_hidden"});
-  CheckGe(n, "multiaction_sequences", static_cast<double>(m.sequences), 1);
-  CheckGe(n, "multiaction_min_share", m.min_share, 0.0);
-  CheckLe(n, "multiaction_min_share", m.min_share, 1.0);
-  CheckGe(n, "classifier_steps", static_cast<double>(m.classifier_steps), 1);
-  CheckGe(n, "classifier_hidden", static_cast<double>(m.classifier_hidden), 1);
-  CheckGe(n, "replications", static_cast<double>(o.replications), 1);
-  CheckGe(n, "crops_per_item", static_cast<double>(o.crops_per_item), 1);
-  CheckGe(n, "batch_size", static_cast<double>(o.batch_size), 1);
-  return o;
+  return EvaluateOptionFields().Read(n);
 }
 
 }  // namespace comand::evaluate

@@ -4,9 +4,11 @@
 // Torch-free so that the binary validates configs without the plugin.
 
 #include <cstdint>
+#include <vector>
 
 #include "pipeline/core/config.h"
 #include "pipeline/core/json_io.h"
+#include "pipeline/core/options.h"
 
 namespace comand::evaluate {
 
@@ -27,13 +29,8 @@ struct MultiActionOptions {
   static constexpr double kBoundarySeconds = 0.25;  // transition jerk ±
   static constexpr double kFootHeight = 0.05;       // m, foot contact
 
-  Json ToJson() const {
-    return {{"enabled", enabled},
-            {"sequences", sequences},
-            {"min_share", min_share},
-            {"classifier_steps", classifier_steps},
-            {"classifier_hidden", classifier_hidden}};
-  }
+  // Entries under the field names (evaluate's params "multiaction").
+  Json ToJson() const;
 };
 
 struct EvaluateOptions {
@@ -42,14 +39,15 @@ struct EvaluateOptions {
   int64_t batch_size = 128;    // evaluator batch (does not change numbers)
   MultiActionOptions multiaction;
 
-  Json ToJson() const {
-    return {{"replications", replications},
-            {"crops_per_item", crops_per_item},
-            {"multiaction", multiaction.ToJson()}};
-  }
+  // The params: batch_size does not change the numbers.
+  Json ToJson() const;
 };
 
 // Reads and checks the section; unknown keys are errors naming the line.
 EvaluateOptions ReadEvaluateOptions(const ConfigNode& node);
+// The fields: the multi-action keys sit in the `evaluate` section.
+const OptionList<MultiActionOptions>& MultiActionOptionFields();
+const OptionList<EvaluateOptions>& EvaluateOptionFields();
+std::vector<OptionDoc> EvaluateOptionDocs();
 
 }  // namespace comand::evaluate

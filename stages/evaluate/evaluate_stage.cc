@@ -53,7 +53,8 @@ StageSpec Spec() {
       {"ingest", "windows", "latents", "clusters", "l2m", "ik", "evaluator"},
       Params,
       Memory,
-      nullptr};
+      nullptr,
+      ::comand::evaluate::EvaluateOptionDocs};
 }
 
 }  // namespace comand::stage::evaluate

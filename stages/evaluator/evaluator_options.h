@@ -6,10 +6,12 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "pipeline/core/config.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/json_io.h"
+#include "pipeline/core/options.h"
 
 namespace comand::eval_torch {
 
@@ -32,63 +34,72 @@ struct EvaluatorOptions {
   int64_t max_text_len = 20;        // tokens kept before sos/eos (not a key)
   int64_t max_motion_length = 196;  // padded frames (not a key)
 
-  void Check(const ConfigNode& n) const {
-    CheckGt(n, "text_hidden", static_cast<double>(text_hidden), 0);
-    CheckGt(n, "motion_hidden", static_cast<double>(motion_hidden), 0);
-    CheckGt(n, "movement_hidden", static_cast<double>(movement_hidden), 0);
-    CheckGt(n, "embedding_size", static_cast<double>(embedding_size), 0);
-    CheckGt(n, "batch_size", static_cast<double>(batch_size), 1);
-    if (steps == 0) CheckGt(n, "epochs", static_cast<double>(epochs), 0);
-    CheckGe(n, "steps", static_cast<double>(steps), 0);
-    CheckGt(n, "lr", lr, 0);
-    CheckGt(n, "margin", margin, 0);
-    CheckGt(n, "clip_norm", clip_norm, 0);
-  }
-
-  // The resolved options that determine the stage's outputs.
-  Json ToJson() const {
-    if (!weights.empty()) return {{"weights", weights}};
-    return {{"text_hidden", text_hidden},
-            {"motion_hidden", motion_hidden},
-            {"movement_hidden", movement_hidden},
-            {"embedding_size", embedding_size},
-            {"batch_size", batch_size},
-            {"epochs", epochs},
-            {"steps", steps},
-            {"lr", lr},
-            {"margin", margin},
-            {"clip_norm", clip_norm}};
-  }
+  // Throws InputError naming the config line and `evaluator.<key>`.
+  void Check(const ConfigNode& n) const;
+  // The resolved options that determine the stage's outputs: just the
+  // weights file when given.
+  Json ToJson() const;
 };
+
+// The fields of the `evaluator` section.
+inline const OptionList<EvaluatorOptions>& EvaluatorOptionFields() {
+  using O = EvaluatorOptions;
+  static const OptionList<O> list =
+      OptionList<O>()
+          .Add(COMAND_OPTION(O,
+                             weights,
+                             "converted weights to load instead of training "
+                             "(every size from the file); \"\": train")
+                   .NotParam())
+          .Add(COMAND_OPTION(
+                   O, text_hidden, "text GRU state, input_emb, output_net.0")
+                   .Gt(0))
+          .Add(COMAND_OPTION(O,
+                             motion_hidden,
+                             "motion GRU state, input_emb, output_net.0")
+                   .Gt(0))
+          .Add(COMAND_OPTION(O,
+                             movement_hidden,
+                             "both convolutions' channels and out_net")
+                   .Gt(0))
+          .Add(
+              COMAND_OPTION(O, embedding_size, "output of both encoders").Gt(0))
+          .Add(COMAND_OPTION(O, batch_size, "items per step (drop_last)").Gt(1))
+          .Add(COMAND_OPTION(O, epochs, "budget in epochs")
+                   .Documented("> 0 unless steps > 0"))
+          .Add(COMAND_OPTION(O, steps, "> 0: budget in steps, overrides epochs")
+                   .Ge(0))
+          .Add(COMAND_OPTION(O, lr, "Adam, both optimisers").Gt(0))
+          .Add(COMAND_OPTION(
+                   O, margin, "contrastive margin M (evaluation.md §4)")
+                   .Gt(0))
+          .Add(COMAND_OPTION(O, clip_norm, "gradient-norm clipping per network")
+                   .Gt(0))
+          .Add(COMAND_NOT_KEY(O, unit_length, "frames per snippet"))
+          .Add(COMAND_NOT_KEY(O, max_text_len, "tokens kept before sos/eos"))
+          .Add(COMAND_NOT_KEY(O, max_motion_length, "padded frames"))
+          .Checked([](const O& o, const ConfigNode& n) { o.Check(n); })
+          .Params([](const O& o, Json* params) {
+            if (!o.weights.empty()) *params = {{"weights", o.weights}};
+          });
+  return list;
+}
+inline std::vector<OptionDoc> EvaluatorOptionDocs() {
+  return EvaluatorOptionFields().Docs("evaluator");
+}
+
+inline void EvaluatorOptions::Check(const ConfigNode& n) const {
+  EvaluatorOptionFields().CheckRanges(*this, n);
+  if (steps == 0) CheckGt(n, "epochs", static_cast<double>(epochs), 0);
+}
+inline Json EvaluatorOptions::ToJson() const {
+  return EvaluatorOptionFields().ToJson(*this);
+}
 
 // Reads the `evaluator` section (absent keys keep their defaults) and checks
 // it.
 inline EvaluatorOptions ReadEvaluatorOptions(const ConfigNode& n) {
-  EvaluatorOptions o;
-  n.Read("weights", &o.weights);
-  n.Read("text_hidden", &o.text_hidden);
-  n.Read("motion_hidden", &o.motion_hidden);
-  n.Read("movement_hidden", &o.movement_hidden);
-  n.Read("embedding_size", &o.embedding_size);
-  n.Read("batch_size", &o.batch_size);
-  n.Read("epochs", &o.epochs);
-  n.Read("steps", &o.steps);
-  n.Read("lr", &o.lr);
-  n.Read("margin", &o.margin);
-  n.Read("clip_norm", &o.clip_norm);
-  n.RejectUnknownKeys({"weights",
-                       "text_hidden",
-                       "motion_hidden",
-                       "movement_hidden",
-                       "embedding_size",
-                       "batch_size",
-                       "epochs",
-                       "steps",
-                       "lr",
-                       "margin",
-                       "clip_norm"});
-  o.Check(n);
-  return o;
+  return EvaluatorOptionFields().Read(n);
 }
 
 }  // namespace comand::eval_torch

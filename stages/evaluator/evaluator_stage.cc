@@ -36,7 +36,12 @@ bool Checkpoints(const Config& c) { return OptionsOf(c).weights.empty(); }
 }  // namespace
 
 StageSpec Spec() {
-  return {"evaluator", {"ingest"}, Params, Memory, Checkpoints};
+  return {"evaluator",
+          {"ingest"},
+          Params,
+          Memory,
+          Checkpoints,
+          eval_torch::EvaluatorOptionDocs};
 }
 
 }  // namespace comand::stage::evaluator

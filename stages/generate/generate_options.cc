@@ -1,24 +1,34 @@
 #include "stages/generate/generate_options.h"
 
-#include <string>
-#include <vector>
-
 namespace comand::generate {
 
+const OptionList<GenerateOptions>& GenerateOptionFields() {
+  using O = GenerateOptions;
+  static const OptionList<O> list =
+      OptionList<O>()
+          .Embed(&O::match, matching::MatchOptionFields())
+          .Add(COMAND_OPTION(
+              O, multimodality, "make the stochastic-matching draws"))
+          .Add(COMAND_OPTION(O,
+                             mm_num_samples,
+                             "test items of the multimodality set (min with "
+                             "the test items)")
+                   .Ge(1))
+          .Add(COMAND_OPTION(O, mm_num_repeats, "stochastic draws per item")
+                   .Ge(2));
+  return list;
+}
+
+std::vector<OptionDoc> GenerateOptionDocs() {
+  return GenerateOptionFields().Docs("generate");
+}
+
+Json GenerateOptions::ToJson() const {
+  return GenerateOptionFields().ToJson(*this);
+}
+
 GenerateOptions ReadGenerateOptions(const ConfigNode& n) {
-  GenerateOptions o;
-  o.match = matching::ReadMatchOptions(n);
-  n.Read("multimodality", &o.multimodality);
-  n.Read("mm_num_samples", &o.mm_num_samples);
-  n.Read("mm_num_repeats", &o.mm_num_repeats);
-  std::vector<std::string> keys(matching::kMatchOptionKeys.begin(),
-                                matching::kMatchOptionKeys.end());
-  keys.insert(keys.end(),
-              {"multimodality", "mm_num_samples", "mm_num_repeats"});
-  n.RejectUnknownKeys(keys);
-  CheckGe(n, "mm_num_samples", static_cast<double>(o.mm_num_samples), 1);
-  CheckGe(n, "mm_num_repeats", static_cast<double>(o.mm_num_repeats), 2);
-  return o;
+  return GenerateOptionFields().Read(n);
 }
 
 }  // namespace comand::generate

@@ -27,8 +27,12 @@ int64_t Memory(const RunContext& ctx) {
 }  // namespace
 
 StageSpec Spec() {
-  return {
-      "generate", {"ingest", "latents", "l2m", "t2l"}, Params, Memory, nullptr};
+  return {"generate",
+          {"ingest", "latents", "l2m", "t2l"},
+          Params,
+          Memory,
+          nullptr,
+          ::comand::generate::GenerateOptionDocs};
 }
 
 }  // namespace comand::stage::generate

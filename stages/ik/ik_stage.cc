@@ -81,7 +81,10 @@ int64_t Memory(const RunContext& ctx) {
 
 }  // namespace
 
-StageSpec Spec() { return {"ik", {"generate"}, Params, Memory, nullptr}; }
+StageSpec Spec() {
+  return {
+      "ik", {"generate"}, Params, Memory, nullptr, ::comand::ik::IkOptionDocs};
+}
 
 StageReport Run(const RunContext& ctx) { return generate::RunIk(ctx); }
 

@@ -6,19 +6,75 @@
 
 namespace comand::stages {
 
+const OptionList<IngestOptions>& IngestOptionFields() {
+  using O = IngestOptions;
+  static const OptionList<O> list =
+      OptionList<O>()
+          .Add(COMAND_OPTION(O, source, "where the motions come from")
+                   .OneOf({"synthetic", "bvh", "humanml3d"}))
+          .Add(COMAND_OPTION(O,
+                             root,
+                             "data folder for bvh and humanml3d (relative to "
+                             "the cwd)")
+                   .Documented("required unless source is synthetic"))
+          .Add(COMAND_OPTION(O,
+                             mirror,
+                             "bvh/synthetic: add mirrored copies; humanml3d: "
+                             "keep the M-clips"))
+          .Add(COMAND_OPTION(O,
+                             min_frames,
+                             "feature frames: shorter motions are skipped "
+                             "(HumanML3D: 40)")
+                   .Ge(2))
+          .Add(COMAND_OPTION(O,
+                             max_frames,
+                             "feature frames: HumanML3D keeps T' < 200; "
+                             "longer bvh clips are cut (split_long)")
+                   .Documented(">= min_frames"))
+          .Add(COMAND_OPTION(O,
+                             split_long,
+                             "bvh: cut long clips into segments, else skip "
+                             "them"))
+          .Add(COMAND_OPTION(O,
+                             max_motions,
+                             "0: all inputs; N: the first N (per split file "
+                             "for humanml3d)")
+                   .Ge(0))
+          .Add(COMAND_OPTION(O,
+                             max_skipped_fraction,
+                             "the stage fails when more inputs than this are "
+                             "skipped")
+                   .Ge(0)
+                   .Le(1))
+          .Add(COMAND_OPTION(
+                   O, foot_threshold, "m^2: HumanML3D contact threshold")
+                   .Gt(0))
+          .Add(COMAND_OPTION(O,
+                             split_fractions,
+                             "train/val/test fractions (bvh, synthetic)")
+                   .Documented("3 fractions >= 0 summing to 1"))
+          .Section("bvh", &O::bvh, mocap::BvhImportOptionFields())
+          .Section("synthetic", &O::synthetic, synth::SynthOptionFields())
+          .Checked([](const O& o, const ConfigNode& n) { o.Check(n); })
+          .Params([](const O& o, Json* params) {
+            // The synthetic source does not read `root`.
+            if (o.source == "synthetic") (*params)["root"] = "";
+          });
+  return list;
+}
+
+std::vector<OptionDoc> IngestOptionDocs() {
+  return IngestOptionFields().Docs("ingest");
+}
+
 void IngestOptions::Check(const ConfigNode& n) const {
-  CheckOneOf(n, "source", source, {"synthetic", "bvh", "humanml3d"});
+  IngestOptionFields().CheckRanges(*this, n);
   if (source != "synthetic" && root.empty()) {
     throw InputError(n.SourceOf("root"),
                      n.KeyPath("root"),
                      "required for source '" + source + "'");
   }
-  CheckGe(n, "min_frames", min_frames, 2);
   CheckGe(n, "max_frames", max_frames, min_frames);
-  CheckGe(n, "max_motions", max_motions, 0);
-  CheckGe(n, "max_skipped_fraction", max_skipped_fraction, 0);
-  CheckLe(n, "max_skipped_fraction", max_skipped_fraction, 1);
-  CheckGt(n, "foot_threshold", foot_threshold, 0);
   if (split_fractions.size() != 3) {
     throw InputError(n.SourceOf("split_fractions"),
                      n.KeyPath("split_fractions"),
@@ -38,78 +94,11 @@ void IngestOptions::Check(const ConfigNode& n) const {
 }
 
 IngestOptions ReadIngestOptions(const ConfigNode& n) {
-  IngestOptions o;
-  n.Read("source", &o.source);
-  n.Read("root", &o.root);
-  n.Read("mirror", &o.mirror);
-  n.Read("min_frames", &o.min_frames);
-  n.Read("max_frames", &o.max_frames);
-  n.Read("split_long", &o.split_long);
-  n.Read("max_motions", &o.max_motions);
-  n.Read("max_skipped_fraction", &o.max_skipped_fraction);
-  n.Read("foot_threshold", &o.foot_threshold);
-  n.Read("split_fractions", &o.split_fractions);
-  n.RejectUnknownKeys({"source",
-                       "root",
-                       "mirror",
-                       "min_frames",
-                       "max_frames",
-                       "split_long",
-                       "max_motions",
-                       "max_skipped_fraction",
-                       "foot_threshold",
-                       "split_fractions",
-                       "bvh",
-                       "synthetic"});
-  o.Check(n);
-
-  const ConfigNode bvh = n.Child("bvh");
-  bvh.Read("mapping", &o.bvh.mapping);
-  bvh.Read("mapping_spec", &o.bvh.mapping_spec);
-  bvh.Read("scale", &o.bvh.scale);
-  bvh.RejectUnknownKeys({"mapping", "mapping_spec", "scale"});
-  o.bvh.Check(bvh.source(), "ingest.bvh");
-
-  const ConfigNode syn = n.Child("synthetic");
-  syn.Read("num_motions", &o.synthetic.num_motions);
-  syn.Read("min_seconds", &o.synthetic.min_seconds);
-  syn.Read("max_seconds", &o.synthetic.max_seconds);
-  syn.Read("actions", &o.synthetic.actions);
-  syn.Read("random_placement", &o.synthetic.random_placement);
-  syn.RejectUnknownKeys({"num_motions",
-                         "min_seconds",
-                         "max_seconds",
-                         "actions",
-                         "random_placement"});
-  CheckGt(syn, "num_motions", o.synthetic.num_motions, 0);
-  CheckGe(syn, "min_seconds", o.synthetic.min_seconds, 2);
-  CheckLe(syn, "max_seconds", o.synthetic.max_seconds, 10);
-  CheckGe(syn, "max_seconds", o.synthetic.max_seconds, o.synthetic.min_seconds);
-  o.synthetic.Check(syn.source());
-  return o;
+  return IngestOptionFields().Read(n);
 }
 
 Json IngestOptions::ToJson() const {
-  return {{"source", source},
-          {"root", source == "synthetic" ? "" : root},
-          {"mirror", mirror},
-          {"min_frames", min_frames},
-          {"max_frames", max_frames},
-          {"split_long", split_long},
-          {"max_motions", max_motions},
-          {"max_skipped_fraction", max_skipped_fraction},
-          {"foot_threshold", foot_threshold},
-          {"split_fractions", split_fractions},
-          {"bvh",
-           {{"mapping", bvh.mapping},
-            {"mapping_spec", bvh.mapping_spec},
-            {"scale", bvh.scale}}},
-          {"synthetic",
-           {{"num_motions", synthetic.num_motions},
-            {"min_seconds", synthetic.min_seconds},
-            {"max_seconds", synthetic.max_seconds},
-            {"actions", synthetic.actions},
-            {"random_placement", synthetic.random_placement}}}};
+  return IngestOptionFields().ToJson(*this);
 }
 
 }  // namespace comand::stages

@@ -7,6 +7,7 @@
 #include "pipeline/core/config.h"
 #include "pipeline/core/json_io.h"
 #include "pipeline/core/mocap/bvh_import.h"
+#include "pipeline/core/options.h"
 #include "pipeline/core/synth/synth.h"
 
 namespace comand::stages {
@@ -40,5 +41,9 @@ struct IngestOptions {
 
 // Reads the `ingest` section (absent keys keep their defaults) and checks it.
 IngestOptions ReadIngestOptions(const ConfigNode& node);
+// The fields of the `ingest` section and its `bvh` and `synthetic`
+// sub-sections.
+const OptionList<IngestOptions>& IngestOptionFields();
+std::vector<OptionDoc> IngestOptionDocs();
 
 }  // namespace comand::stages

@@ -261,7 +261,9 @@ int64_t Memory(const RunContext& ctx) {
 
 }  // namespace
 
-StageSpec Spec() { return {"ingest", {}, Params, Memory, nullptr}; }
+StageSpec Spec() {
+  return {"ingest", {}, Params, Memory, nullptr, stages::IngestOptionDocs};
+}
 
 StageReport Run(const RunContext& ctx) {
   return stages::IngestRun(stages::OptionsOf(*ctx.config), ctx.seed).Run(ctx);

@@ -535,21 +535,31 @@ KMeansResult Lloyd(const Dataset& data,
 
 }  // namespace
 
+const OptionList<KMeansOptions>& KMeansOptionFields() {
+  using O = KMeansOptions;
+  static const OptionList<O> list =
+      OptionList<O>()
+          .Add(COMAND_OPTION(O, k, "clusters (the paper's K)").Gt(1))
+          .Add(COMAND_OPTION(
+                   O, n_init, "k-means++ restarts; the lowest inertia wins")
+                   .Gt(0))
+          .Add(COMAND_OPTION(O, max_iter, "Lloyd iterations per restart").Gt(0))
+          .Add(COMAND_OPTION(O,
+                             tol,
+                             "convergence tolerance, relative to "
+                             "mean(var(x, axis=0)) as scikit-learn")
+                   .Ge(0))
+          .Add(COMAND_NOT_KEY(O, seed, "restart r draws from seed + r (run)"))
+          .Add(COMAND_NOT_KEY(O, threads, "OpenMP threads (run)"));
+  return list;
+}
+
 void KMeansOptions::Check(const ConfigNode& node) const {
-  CheckGt(node, "k", k, 1);
-  CheckGt(node, "n_init", n_init, 0);
-  CheckGt(node, "max_iter", max_iter, 0);
-  CheckGe(node, "tol", tol, 0.0);
+  KMeansOptionFields().CheckRanges(*this, node);
 }
 
 KMeansOptions ReadKMeansOptions(const ConfigNode& node) {
-  KMeansOptions options;
-  node.Read("k", &options.k);
-  node.Read("n_init", &options.n_init);
-  node.Read("max_iter", &options.max_iter);
-  node.Read("tol", &options.tol);
-  options.Check(node);
-  return options;
+  return KMeansOptionFields().Read(node, /*reject_unknown=*/false);
 }
 
 RowMatrixXf KMeansPlusPlus(const RowMatrixXf& x,

@@ -18,6 +18,7 @@
 
 #include "pipeline/core/config.h"
 #include "pipeline/core/eigen_types.h"
+#include "pipeline/core/options.h"
 #include "stages/kmeans/kmeans_distances.h"
 
 namespace comand::clusters {
@@ -32,6 +33,10 @@ struct KMeansOptions {
   // Throws InputError naming the first bad key (`clusters.k`, ...) of `node`.
   void Check(const ConfigNode& node) const;
 };
+
+// The fields: keys k, n_init, max_iter, tol (in the `clusters` section);
+// seed and threads are not keys (from the run).
+const OptionList<KMeansOptions>& KMeansOptionFields();
 
 // Reads k, n_init, max_iter and tol of the `clusters` section `node` (absent
 // keys keep their defaults) and Check()s them. Unknown keys are left to the

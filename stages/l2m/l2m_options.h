@@ -7,12 +7,63 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "pipeline/core/config.h"
 #include "pipeline/core/error.h"
 #include "pipeline/core/json_io.h"
+#include "pipeline/core/options.h"
 
 namespace comand::stages {
+
+// The transformer fields L2M and T2L share (keys, ranges and docs written
+// once): model_dim, ff_dim, num_layers, num_heads, dropout.
+template <typename O>
+OptionList<O> WithTransformerFields(const OptionList<O>& list) {
+  return list.Add(COMAND_OPTION(O, model_dim, "d: transformer width").Gt(0))
+      .Add(COMAND_OPTION(O, ff_dim, "feed-forward width").Gt(0))
+      .Add(COMAND_OPTION(
+               O, num_layers, "layers of each encoder and of the decoder")
+               .Gt(0))
+      .Add(COMAND_OPTION(O, num_heads, "attention heads")
+               .Gt(0)
+               .Documented("divides model_dim"))
+      .Add(COMAND_OPTION(O, dropout, "everywhere (PE, attention, FF)")
+               .Ge(0)
+               .Le(0.9));
+}
+
+// The training-budget fields they share: batch_size, epochs, steps, lr,
+// weight_decay.
+template <typename O>
+OptionList<O> WithTrainingFields(const OptionList<O>& list) {
+  return list.Add(COMAND_OPTION(O, batch_size, "clips per step").Gt(0))
+      .Add(COMAND_OPTION(O, epochs, "budget in epochs")
+               .Documented("> 0 unless steps > 0"))
+      .Add(COMAND_OPTION(O, steps, "> 0: budget in steps, overrides epochs")
+               .Ge(0))
+      .Add(COMAND_OPTION(O, lr, "AdamW learning rate, constant").Gt(0))
+      .Add(COMAND_OPTION(O, weight_decay, "AdamW (PyTorch's default)").Ge(0));
+}
+
+template <typename O>
+OptionList<O> WithSimilarityWeight(const OptionList<O>& list) {
+  return list.Add(
+      COMAND_OPTION(O, similarity_weight, "weight of SL1(z_L, z_M)").Ge(0));
+}
+
+// The cross-field rules they share: num_heads divides model_dim; epochs > 0
+// unless steps > 0.
+template <typename O>
+void CheckTransformerRules(const O& o, const ConfigNode& n) {
+  if (o.model_dim % o.num_heads != 0) {
+    throw InputError(n.SourceOf("num_heads"),
+                     n.KeyPath("num_heads"),
+                     "must divide model_dim (" + std::to_string(o.model_dim) +
+                         "), got " + std::to_string(o.num_heads));
+  }
+  if (o.steps == 0) CheckGt(n, "epochs", static_cast<double>(o.epochs), 0);
+}
 
 struct L2mOptions {
   int64_t model_dim = 256;          // d: transformer width
@@ -29,80 +80,46 @@ struct L2mOptions {
   double blank_probability = 0.2;   // per latent, training only (§3)
   double similarity_weight = 1e-5;  // weight of SL1(z_L, z_M)
 
-  void Check(const ConfigNode& n) const {
-    CheckGt(n, "model_dim", static_cast<double>(model_dim), 0);
-    CheckGt(n, "ff_dim", static_cast<double>(ff_dim), 0);
-    CheckGt(n, "num_layers", static_cast<double>(num_layers), 0);
-    CheckGt(n, "num_heads", static_cast<double>(num_heads), 0);
-    if (model_dim % num_heads != 0) {
-      throw InputError(n.SourceOf("num_heads"),
-                       n.KeyPath("num_heads"),
-                       "must divide model_dim (" + std::to_string(model_dim) +
-                           "), got " + std::to_string(num_heads));
-    }
-    CheckGe(n, "dropout", dropout, 0);
-    CheckLe(n, "dropout", dropout, 0.9);
-    CheckGe(n, "max_frames", static_cast<double>(max_frames), 40);
-    CheckLe(n, "max_frames", static_cast<double>(max_frames), 196);
-    CheckGt(n, "batch_size", static_cast<double>(batch_size), 0);
-    if (steps == 0) CheckGt(n, "epochs", static_cast<double>(epochs), 0);
-    CheckGe(n, "steps", static_cast<double>(steps), 0);
-    CheckGt(n, "lr", lr, 0);
-    CheckGe(n, "weight_decay", weight_decay, 0);
-    CheckGe(n, "blank_probability", blank_probability, 0);
-    CheckLe(n, "blank_probability", blank_probability, 1);
-    CheckGe(n, "similarity_weight", similarity_weight, 0);
-  }
-
+  // Throws InputError naming the config line and `l2m.<key>`.
+  void Check(const ConfigNode& n) const;
   // The resolved options that determine the stage's outputs.
-  Json ToJson() const {
-    return {{"model_dim", model_dim},
-            {"ff_dim", ff_dim},
-            {"num_layers", num_layers},
-            {"num_heads", num_heads},
-            {"dropout", dropout},
-            {"max_frames", max_frames},
-            {"batch_size", batch_size},
-            {"epochs", epochs},
-            {"steps", steps},
-            {"lr", lr},
-            {"weight_decay", weight_decay},
-            {"blank_probability", blank_probability},
-            {"similarity_weight", similarity_weight}};
-  }
+  Json ToJson() const;
 };
+
+// The fields of the `l2m` section.
+inline const OptionList<L2mOptions>& L2mOptionFields() {
+  using O = L2mOptions;
+  static const OptionList<O> list =
+      WithSimilarityWeight(
+          WithTrainingFields(
+              WithTransformerFields(OptionList<O>())
+                  .Add(COMAND_OPTION(O,
+                                     max_frames,
+                                     "longer training clips are cropped (§3)")
+                           .Ge(40)
+                           .Le(196)))
+              .Add(COMAND_OPTION(
+                       O, blank_probability, "per latent, training only (§3)")
+                       .Ge(0)
+                       .Le(1)))
+          .Checked([](const O& o, const ConfigNode& n) { o.Check(n); });
+  return list;
+}
+inline std::vector<OptionDoc> L2mOptionDocs() {
+  return L2mOptionFields().Docs("l2m");
+}
+
+inline void L2mOptions::Check(const ConfigNode& n) const {
+  L2mOptionFields().CheckRanges(*this, n);
+  CheckTransformerRules(*this, n);
+}
+inline Json L2mOptions::ToJson() const {
+  return L2mOptionFields().ToJson(*this);
+}
 
 // Reads the `l2m` section (absent keys keep their defaults) and checks it.
 inline L2mOptions ReadL2mOptions(const ConfigNode& n) {
-  L2mOptions o;
-  n.Read("model_dim", &o.model_dim);
-  n.Read("ff_dim", &o.ff_dim);
-  n.Read("num_layers", &o.num_layers);
-  n.Read("num_heads", &o.num_heads);
-  n.Read("dropout", &o.dropout);
-  n.Read("max_frames", &o.max_frames);
-  n.Read("batch_size", &o.batch_size);
-  n.Read("epochs", &o.epochs);
-  n.Read("steps", &o.steps);
-  n.Read("lr", &o.lr);
-  n.Read("weight_decay", &o.weight_decay);
-  n.Read("blank_probability", &o.blank_probability);
-  n.Read("similarity_weight", &o.similarity_weight);
-  n.RejectUnknownKeys({"model_dim",
-                       "ff_dim",
-                       "num_layers",
-                       "num_heads",
-                       "dropout",
-                       "max_frames",
-                       "batch_size",
-                       "epochs",
-                       "steps",
-                       "lr",
-                       "weight_decay",
-                       "blank_probability",
-                       "similarity_weight"});
-  o.Check(n);
-  return o;
+  return L2mOptionFields().Read(n);
 }
 
 }  // namespace comand::stages

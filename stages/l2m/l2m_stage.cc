@@ -34,7 +34,12 @@ bool Checkpoints(const Config&) { return true; }
 }  // namespace
 
 StageSpec Spec() {
-  return {"l2m", {"ingest", "latents"}, Params, Memory, Checkpoints};
+  return {"l2m",
+          {"ingest", "latents"},
+          Params,
+          Memory,
+          Checkpoints,
+          stages::L2mOptionDocs};
 }
 
 }  // namespace comand::stage::l2m

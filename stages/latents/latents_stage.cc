@@ -23,7 +23,12 @@ int64_t Memory(const RunContext& ctx) {
 }  // namespace
 
 StageSpec Spec() {
-  return {"latents", {"ingest", "windows", "pae"}, Params, Memory, nullptr};
+  return {"latents",
+          {"ingest", "windows", "pae"},
+          Params,
+          Memory,
+          nullptr,
+          NoOptionDocs};
 }
 
 }  // namespace comand::stage::latents

@@ -3,9 +3,8 @@
 // config section: generate.flann_trees, generate.flann_checks,
 // generate.match_exact, generate.match_k.
 
-#include <array>
-
 #include "pipeline/core/config.h"
+#include "pipeline/core/options.h"
 
 namespace comand::matching {
 
@@ -19,12 +18,12 @@ struct MatchOptions {
   void Check(const ConfigNode& node) const;
 };
 
-// The keys ReadMatchOptions reads, for the caller's RejectUnknownKeys.
-inline constexpr std::array<const char*, 4> kMatchOptionKeys = {
-    "flann_trees", "flann_checks", "match_exact", "match_k"};
+// The fields, with their documented key prefixes (flann_trees, flann_checks,
+// match_exact, match_k): a section that holds them embeds this list.
+const OptionList<MatchOptions>& MatchOptionFields();
 
-// Reads and checks the keys of kMatchOptionKeys from `node` (absent keys keep
-// their defaults). Other keys of `node` are left alone: the section that
+// Reads and checks the keys of MatchOptionFields() from `node` (absent keys
+// keep their defaults). Other keys of `node` are left alone: the section that
 // holds these keys rejects unknown keys itself.
 MatchOptions ReadMatchOptions(const ConfigNode& node);
 

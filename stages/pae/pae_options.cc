@@ -1,65 +1,69 @@
 #include "stages/pae/pae_options.h"
 
-#include "pipeline/core/error.h"
-
 namespace comand::stages {
 
-void PaeOptions::Check(const ConfigNode& n) const {
-  CheckGt(n, "hidden_channels", hidden_channels, 0);
-  CheckGt(n, "latent_channels", latent_channels, 0);
-  CheckGe(n, "window_length", window_length, 3);
-  if (window_length % 2 == 0) {
-    throw InputError(
-        n.SourceOf("window_length"),
-        n.KeyPath("window_length"),
-        "must be odd (a centred window), got " + std::to_string(window_length));
-  }
-  CheckGt(n, "batch_size", batch_size, 0);
-  if (steps == 0) CheckGt(n, "epochs", epochs, 0);
-  CheckGe(n, "steps", steps, 0);
-  CheckGt(n, "lr", lr, 0);
-  CheckGe(n, "lr_min", lr_min, 0);
-  CheckLe(n, "lr_min", lr_min, lr);
-  CheckGe(n, "weight_decay", weight_decay, 0);
+const OptionList<PaeOptions>& PaeOptionFields() {
+  using O = PaeOptions;
+  static const OptionList<O> list =
+      OptionList<O>()
+          .Add(COMAND_NOT_KEY(O, input_channels, "D: from the data"))
+          .Add(COMAND_OPTION(O,
+                             hidden_channels,
+                             "H: encoder/decoder width (D / 3 in the "
+                             "reference)")
+                   .Gt(0))
+          .Add(COMAND_OPTION(O,
+                             latent_channels,
+                             "C: phase channels; the latent [A, F, B] is 3C "
+                             "wide")
+                   .Gt(0))
+          .Add(COMAND_OPTION(O,
+                             window_length,
+                             "Tw, frames: 2 s at 20 fps + 1 (also the windows "
+                             "stage's window)")
+                   .Ge(3)
+                   .Odd("a centred window"))
+          .Add(COMAND_NOT_KEY(
+                   O, window_seconds, "s: (window_length - 1) / 20 fps")
+                   .InParams())
+          .Add(COMAND_OPTION(O, batch_size, "windows per step").Gt(0))
+          .Add(COMAND_OPTION(O, epochs, "budget in epochs (one cosine period)")
+                   .Documented("> 0 unless steps > 0"))
+          .Add(COMAND_OPTION(O, steps, "> 0: budget in steps, overrides epochs")
+                   .Ge(0))
+          .Add(COMAND_OPTION(O,
+                             lr,
+                             "peak learning rate (cosine to lr_min, models.md "
+                             "§1.3)")
+                   .Gt(0))
+          .Add(
+              COMAND_OPTION(O, lr_min, "learning rate at the end of the period")
+                  .Ge(0)
+                  .Documented("<= lr"))
+          .Add(COMAND_OPTION(O,
+                             weight_decay,
+                             "base of the normalised multiplicative decay")
+                   .Ge(0))
+          .Derive([](O* o) {
+            o->window_seconds = static_cast<double>(o->window_length - 1) /
+                                20.0;  // the store is at 20 fps
+          })
+          .Checked([](const O& o, const ConfigNode& n) { o.Check(n); });
+  return list;
 }
 
-Json PaeOptions::ToJson() const {
-  return {{"hidden_channels", hidden_channels},
-          {"latent_channels", latent_channels},
-          {"window_length", window_length},
-          {"window_seconds", window_seconds},
-          {"batch_size", batch_size},
-          {"epochs", epochs},
-          {"steps", steps},
-          {"lr", lr},
-          {"lr_min", lr_min},
-          {"weight_decay", weight_decay}};
+std::vector<OptionDoc> PaeOptionDocs() { return PaeOptionFields().Docs("pae"); }
+
+void PaeOptions::Check(const ConfigNode& n) const {
+  PaeOptionFields().CheckRanges(*this, n);
+  if (steps == 0) CheckGt(n, "epochs", static_cast<double>(epochs), 0);
+  CheckLe(n, "lr_min", lr_min, lr);
 }
+
+Json PaeOptions::ToJson() const { return PaeOptionFields().ToJson(*this); }
 
 PaeOptions ReadPaeOptions(const ConfigNode& n) {
-  PaeOptions o;
-  n.Read("hidden_channels", &o.hidden_channels);
-  n.Read("latent_channels", &o.latent_channels);
-  n.Read("window_length", &o.window_length);
-  n.Read("batch_size", &o.batch_size);
-  n.Read("epochs", &o.epochs);
-  n.Read("steps", &o.steps);
-  n.Read("lr", &o.lr);
-  n.Read("lr_min", &o.lr_min);
-  n.Read("weight_decay", &o.weight_decay);
-  n.RejectUnknownKeys({"hidden_channels",
-                       "latent_channels",
-                       "window_length",
-                       "batch_size",
-                       "epochs",
-                       "steps",
-                       "lr",
-                       "lr_min",
-                       "weight_decay"});
-  o.window_seconds = static_cast<double>(o.window_length - 1) /
-                     20.0;  // the store is at 20 fps
-  o.Check(n);
-  return o;
+  return PaeOptionFields().Read(n);
 }
 
 }  // namespace comand::stages

@@ -5,9 +5,11 @@
 
 #include <cstdint>
 #include <string>
+#include <vector>
 
 #include "pipeline/core/config.h"
 #include "pipeline/core/json_io.h"
+#include "pipeline/core/options.h"
 
 namespace comand::stages {
 
@@ -42,5 +44,9 @@ struct PaeOptions {
 
 // Reads the `pae` section (absent keys keep their defaults) and checks it.
 PaeOptions ReadPaeOptions(const ConfigNode& node);
+// The fields of the `pae` section (input_channels and window_seconds are not
+// keys).
+const OptionList<PaeOptions>& PaeOptionFields();
+std::vector<OptionDoc> PaeOptionDocs();
 
 }  // namespace comand::stages

@@ -29,7 +29,12 @@ bool Checkpoints(const Config&) { return true; }
 }  // namespace
 
 StageSpec Spec() {
-  return {"pae", {"ingest", "windows"}, Params, Memory, Checkpoints};
+  return {"pae",
+          {"ingest", "windows"},
+          Params,
+          Memory,
+          Checkpoints,
+          stages::PaeOptionDocs};
 }
 
 }  // namespace comand::stage::pae

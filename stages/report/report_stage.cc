@@ -193,8 +193,12 @@ int64_t Memory(const RunContext& ctx) {
 }  // namespace
 
 StageSpec Spec() {
-  return {
-      "report", {"clusters", "evaluator", "evaluate"}, Params, Memory, nullptr};
+  return {"report",
+          {"clusters", "evaluator", "evaluate"},
+          Params,
+          Memory,
+          nullptr,
+          ::comand::report::ReportOptionDocs};
 }
 
 StageReport Run(const RunContext& ctx) {

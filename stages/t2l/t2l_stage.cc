@@ -41,7 +41,12 @@ bool Checkpoints(const Config&) { return true; }
 }  // namespace
 
 StageSpec Spec() {
-  return {"t2l", {"ingest", "latents"}, Params, Memory, Checkpoints};
+  return {"t2l",
+          {"ingest", "latents"},
+          Params,
+          Memory,
+          Checkpoints,
+          stages::T2lOptionDocs};
 }
 
 }  // namespace comand::stage::t2l

@@ -3,8 +3,11 @@
 // §1). The window length is the PAE's (`pae.window_length`), read with the
 // PAE options: a parameter of both stages.
 
+#include <vector>
+
 #include "pipeline/core/config.h"
 #include "pipeline/core/json_io.h"
+#include "pipeline/core/options.h"
 
 namespace comand::stages {
 
@@ -18,5 +21,8 @@ struct WindowsOptions {
 };
 // Reads the `windows` section and pae.window_length, and checks them.
 WindowsOptions ReadWindowsOptions(const Config& config);
+// The fields of the `windows` section (window_length is pae's, not a key).
+const OptionList<WindowsOptions>& WindowsOptionFields();
+std::vector<OptionDoc> WindowsOptionDocs();
 
 }  // namespace comand::stages

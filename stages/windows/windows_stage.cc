@@ -70,7 +70,14 @@ int64_t Memory(const RunContext& ctx) {
 
 }  // namespace
 
-StageSpec Spec() { return {"windows", {"ingest"}, Params, Memory, nullptr}; }
+StageSpec Spec() {
+  return {"windows",
+          {"ingest"},
+          Params,
+          Memory,
+          nullptr,
+          stages::WindowsOptionDocs};
+}
 
 StageReport Run(const RunContext& ctx) { return stages::RunWindows(ctx); }
 

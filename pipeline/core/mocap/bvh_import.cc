@@ -6,6 +6,7 @@
 #include "pipeline/core/error.h"
 #include "pipeline/core/mocap/fk.h"
 #include "pipeline/core/mocap/resample.h"
+#include "pipeline/core/options.h"
 
 namespace comand::mocap {
 namespace {
@@ -21,6 +22,25 @@ void CheckPositive(const std::string& source,
 }
 
 }  // namespace
+
+const OptionList<BvhImportOptions>& BvhImportOptionFields() {
+  using O = BvhImportOptions;
+  static const OptionList<O> list =
+      OptionList<O>()
+          .Add(COMAND_OPTION(O, mapping, "built-in joint mapping (mapping.h)")
+                   .Documented("bandai | humanml3d | \"\" (none)"))
+          .Add(COMAND_OPTION(O,
+                             mapping_spec,
+                             "\"target=w*A+w*B\" lines overriding mapping's "
+                             "targets; with mapping \"\" they set all 22"))
+          .Add(COMAND_OPTION(O, scale, "file units to metres (cm: 0.01)")
+                   .Documented("> 0, finite"))
+          .Add(COMAND_NOT_KEY(O, target_fps, "Hz: output frame rate"))
+          .Checked([](const O& o, const ConfigNode& n) {
+            o.Check(n.source(), n.path());
+          });
+  return list;
+}
 
 void BvhImportOptions::Check(const std::string& source,
                              const std::string& section) const {

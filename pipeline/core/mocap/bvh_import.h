@@ -11,6 +11,11 @@
 #include "pipeline/core/mocap/bvh.h"
 #include "pipeline/core/mocap/mapping.h"
 
+namespace comand {
+template <typename T>
+class OptionList;  // pipeline/core/options.h
+}  // namespace comand
+
 namespace comand::mocap {
 
 struct BvhImportOptions {
@@ -28,6 +33,10 @@ struct BvhImportOptions {
   void Check(const std::string& source,
              const std::string& section = "bvh") const;
 };
+
+// The fields of a BVH import section (`ingest.bvh`; target_fps is not a
+// key). Reading ends with Check(the section's source, its dotted path).
+const OptionList<BvhImportOptions>& BvhImportOptionFields();
 
 // The joint mapping the options select: the built-in `mapping` with
 // `mapping_spec` applied. Throws InputError(source, "<section>.mapping..."),

@@ -10,6 +10,7 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/motion/rotation.h"
+#include "pipeline/core/options.h"
 #include "pipeline/core/parallel.h"
 #include "pipeline/core/synth/actions.h"
 #include "pipeline/core/synth/captions.h"
@@ -142,6 +143,33 @@ bool ParseAction(const std::string& name, Action* action) {
     }
   }
   return false;
+}
+
+const OptionList<SynthOptions>& SynthOptionFields() {
+  using O = SynthOptions;
+  static const OptionList<O> list =
+      OptionList<O>()
+          .Add(COMAND_OPTION(
+                   O, num_motions, "clips in total, round-robin over actions")
+                   .Gt(0))
+          .Add(COMAND_OPTION(O, min_seconds, "s: shortest clip").Ge(2))
+          .Add(COMAND_OPTION(O, max_seconds, "s: longest clip")
+                   .Le(10)
+                   .Documented(">= min_seconds"))
+          .Add(COMAND_NOT_KEY(O, seed, "motion i draws from seed + i (run)"))
+          .Add(COMAND_OPTION(O, actions, "labels to generate; [] = all 12")
+                   .Documented("action names"))
+          .Add(COMAND_OPTION(O,
+                             random_placement,
+                             "random start heading and xz position; false: "
+                             "the origin facing +Z"))
+          .Add(COMAND_NOT_KEY(O, threads, "0 = all cores (run)"))
+          .Checked([](const O& o, const ConfigNode& n) {
+            SynthOptionFields().CheckRanges(o, n);
+            CheckGe(n, "max_seconds", o.max_seconds, o.min_seconds);
+            o.Check(n.source());
+          });
+  return list;
 }
 
 void SynthOptions::Check(const std::string& source) const {

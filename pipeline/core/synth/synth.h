@@ -22,6 +22,11 @@
 
 #include "pipeline/core/eigen_types.h"
 
+namespace comand {
+template <typename T>
+class OptionList;  // pipeline/core/options.h
+}  // namespace comand
+
 namespace comand::synth {
 
 enum class Action : int {
@@ -63,6 +68,11 @@ struct SynthOptions {
   // first bad field.
   void Check(const std::string& source) const;
 };
+
+// The fields of the `ingest.synthetic` section (seed and threads are not
+// keys: from the run). Reading checks the ranges (with the config lines),
+// max_seconds >= min_seconds, then Check(the section's source).
+const OptionList<SynthOptions>& SynthOptionFields();
 
 // One caption in HumanML3D's texts/ format (humanml3d-format.md §11).
 struct SynthCaption {
