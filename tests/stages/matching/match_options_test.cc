@@ -31,8 +31,10 @@ TEST(MatchOptions, ReadsItsKeysOnly) {
   EXPECT_TRUE(o.exact);
   EXPECT_EQ(o.k, 3);
   // The caller rejects unknown keys with its own list plus ours.
-  std::vector<std::string> allowed(kMatchOptionKeys.begin(),
-                                   kMatchOptionKeys.end());
+  std::vector<std::string> allowed = MatchOptionFields().Keys();
+  EXPECT_EQ(allowed,
+            (std::vector<std::string>{
+                "flann_trees", "flann_checks", "match_exact", "match_k"}));
   EXPECT_THROW(node.RejectUnknownKeys(allowed), InputError);
   allowed.push_back("seconds");
   EXPECT_NO_THROW(node.RejectUnknownKeys(allowed));
