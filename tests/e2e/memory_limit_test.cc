@@ -185,7 +185,7 @@ class HungryStage : public Stage {
 };
 
 Registry HungryRegistry(int64_t bytes, int64_t estimate) {
-  return Registry({{"hungry", {}, false, "", [=](const Config&) {
+  return Registry({{"hungry", {}, false, [=](const Config&) {
                       return std::make_unique<HungryStage>(bytes, estimate);
                     }}});
 }
