@@ -28,6 +28,7 @@ TEST(ConfigCommand, DocsConfigMdIsTheMarkdownOutput) {
 TEST(ConfigCommand, ListsEveryStageInGraphOrder) {
   const testing::CommandResult r = RunComand("config");
   ASSERT_EQ(r.status, 0) << r.output;
+  const std::string text = "\n" + r.output;
   size_t at = 0;
   for (const char* section : {"top level",
                               "ingest",
@@ -42,7 +43,7 @@ TEST(ConfigCommand, ListsEveryStageInGraphOrder) {
                               "evaluator",
                               "evaluate",
                               "report"}) {
-    const size_t next = r.output.find(std::string("\n") + section, at);
+    const size_t next = text.find(std::string("\n") + section, at);
     EXPECT_NE(next, std::string::npos) << section;
     if (next != std::string::npos) at = next;
   }
