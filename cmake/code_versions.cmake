@@ -12,7 +12,6 @@ cmake_minimum_required(VERSION 3.18)  # IN_LIST in a -P script
 
 # Inputs: SOURCE_DIR, MANIFEST, OUT_VERSIONS, OUT_ABI, ABI_HEADERS, ABI_SALT.
 
-cmake_policy(SET CMP0057 NEW)  # if(... IN_LIST ...) in this -P script
 
 file(STRINGS ${MANIFEST} lines)
 set(stages)

@@ -4,7 +4,9 @@
 #include <random>
 #include <string>
 
-#include <torch/torch.h>
+#include <torch/nn/functional/loss.h>
+#include <torch/types.h>
+#include <torch/utils.h>
 
 #include "pipeline/core/error.h"
 #include "stages/nn/train_loop.h"

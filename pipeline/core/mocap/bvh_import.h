@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "pipeline/core/eigen_types.h"
+#include "pipeline/core/frame_rate.h"
 #include "pipeline/core/mocap/bvh.h"
 #include "pipeline/core/mocap/mapping.h"
 
@@ -25,7 +26,7 @@ struct BvhImportOptions {
                                           // override `mapping`'s targets; with
                                           // mapping "" they must set all 22
   double scale = 0.01;                    // file units → metres (cm: 0.01)
-  double target_fps = 20.0;               // output frame rate, Hz
+  double target_fps = kFps;               // output frame rate, Hz
 
   // Throws InputError(source, "<section>.<field>", ...) for the first bad
   // field: an unknown mapping, a bad spec line, scale or target_fps not a

@@ -1,7 +1,8 @@
 #include "eval/torch/action_classifier.h"
 
 #include <gtest/gtest.h>
-#include <torch/torch.h>
+#include <torch/types.h>
+#include <torch/utils.h>
 
 #include "pipeline/core/error.h"
 
