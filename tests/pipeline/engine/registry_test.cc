@@ -7,6 +7,7 @@
 
 #include <gtest/gtest.h>
 
+#include "pipeline/core/options.h"
 #include "pipeline/engine/stage_table.h"
 
 namespace comand {
@@ -52,6 +53,7 @@ TEST(RegistryDeathTest, StageWithoutMemoryEstimateIsRefusedAtStartUp) {
   StageTableRow row;
   row.spec.name = "nomem";
   row.spec.params = NoParams;
+  row.spec.docs = NoOptionDocs;
   row.run = NoRun;
   EXPECT_DEATH(RegistryFromTable({row}), "nomem: StageSpec has no memory");
   row.spec.memory = NoBytes;
@@ -63,8 +65,19 @@ TEST(RegistryDeathTest, StageWithoutParamsIsRefusedAtStartUp) {
   StageTableRow row;
   row.spec.name = "noparams";
   row.spec.memory = NoBytes;
+  row.spec.docs = NoOptionDocs;
   row.run = NoRun;
   EXPECT_DEATH(RegistryFromTable({row}), "noparams: StageSpec has no params");
+}
+
+TEST(RegistryDeathTest, StageWithoutOptionDocsIsRefusedAtStartUp) {
+  StageTableRow row;
+  row.spec.name = "nodocs";
+  row.spec.params = NoParams;
+  row.spec.memory = NoBytes;
+  row.run = NoRun;
+  EXPECT_DEATH(RegistryFromTable({row}),
+               "nodocs: StageSpec has no option docs");
 }
 
 }  // namespace
