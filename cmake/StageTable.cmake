@@ -155,19 +155,29 @@ function(comand_generate_stage_table)
     ${PROJECT_SOURCE_DIR}/pipeline/core/eigen_types.h
     ${PROJECT_SOURCE_DIR}/pipeline/core/checkpoint.h
     ${PROJECT_SOURCE_DIR}/pipeline/core/logging.h)
+  # Two commands, so that a changed stage source regenerates (and
+  # recompiles) only code_versions.cc, and the plugin's ABI stamp changes
+  # only with the headers it covers.
   add_custom_command(
-    OUTPUT ${gen}/code_versions.cc ${gen}/torch_plugin_abi.h
+    OUTPUT ${gen}/code_versions.cc
     COMMAND ${CMAKE_COMMAND}
       -DSOURCE_DIR=${PROJECT_SOURCE_DIR}
       -DMANIFEST=${gen}/code_version_manifest.txt
       -DOUT_VERSIONS=${gen}/code_versions.cc
+      -P ${PROJECT_SOURCE_DIR}/cmake/code_versions.cmake
+    DEPENDS ${all_files} ${gen}/code_version_manifest.txt
+      ${PROJECT_SOURCE_DIR}/cmake/code_versions.cmake
+    COMMENT "Stage code versions"
+    VERBATIM)
+  add_custom_command(
+    OUTPUT ${gen}/torch_plugin_abi.h
+    COMMAND ${CMAKE_COMMAND}
       -DOUT_ABI=${gen}/torch_plugin_abi.h
       "-DABI_HEADERS=${abi_headers}"
       "-DABI_SALT=${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION} ${Torch_VERSION}"
       -P ${PROJECT_SOURCE_DIR}/cmake/code_versions.cmake
-    DEPENDS ${all_files} ${abi_headers} ${gen}/code_version_manifest.txt
-      ${PROJECT_SOURCE_DIR}/cmake/code_versions.cmake
-    COMMENT "Stage code versions and plugin ABI stamp"
+    DEPENDS ${abi_headers} ${PROJECT_SOURCE_DIR}/cmake/code_versions.cmake
+    COMMENT "Torch plugin ABI stamp"
     VERBATIM)
   add_custom_target(comand_generated DEPENDS ${gen}/code_versions.cc ${gen}/torch_plugin_abi.h)
   set(COMAND_GENERATED_ENGINE_SRCS ${gen}/stage_table.cc ${gen}/code_versions.cc PARENT_SCOPE)
