@@ -9,6 +9,9 @@ PYTHON := /usr/bin/python3
 
 export CCACHE_SLOPPINESS := pch_defines,time_macros,include_file_mtime,include_file_ctime
 export CCACHE_DIR ?= $(HOME)/.cache/ccache
+# Paths under the checkout are hashed relative to it, so a second checkout
+# (a CI clone, a worktree) reuses the compiles of the first.
+export CCACHE_BASEDIR ?= $(CURDIR)
 
 SOURCES = $(shell git ls-files '*.cc' '*.h' 2>/dev/null)
 
