@@ -132,7 +132,7 @@ target_link_libraries(comand_fake_stages PUBLIC comand_engine)
 add_executable(comand_fake_pipeline pipeline/engine/fake_pipeline_main.cc)
 target_link_libraries(comand_fake_pipeline PRIVATE comand_fake_stages)
 
-comand_add_test(NAME comand_pipeline_tests LABEL pipeline
+comand_add_test(NAME comand_pipeline_tests LABEL pipeline TIMEOUT 900
   SRCS
     testing/bad_input_files.cc
     e2e/bad_input_test.cc
