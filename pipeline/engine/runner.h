@@ -68,8 +68,9 @@ class Runner {
   void RunStage(const StageEntry& entry, Stage* stage);
   // The context of a stage (its folder is not created here).
   RunContext Context(const StageEntry& entry) const;
-  // The stage's memory estimate in bytes (Stage::EstimateMemoryBytes, else
-  // EstimateTorchStageBytes; 0: unknown). With `memory_limit_mb` set, throws
+  // The stage's memory estimate in bytes (Stage::EstimateMemoryBytes: its
+  // StageSpec::memory, plus libtorch's footprint for the first torch stage;
+  // 0: unknown, test stages only). With `memory_limit_mb` set, throws
   // InputError naming the stage, the estimate, the RSS already resident and
   // the limit when estimate + resident exceed the limit.
   int64_t CheckMemoryEstimate(const StageEntry& entry,
