@@ -4,6 +4,8 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
+#include <map>
+#include <numeric>
 #include <random>
 #include <set>
 
@@ -154,15 +156,140 @@ TEST(Manifold, HumanMl3dFolderRunsToLatentsWithTinySizes) {
   EXPECT_EQ(ReadJson(dir + "/work/pae/train.json")["epochs"].size(), 2u);
 }
 
-// The PAE's dominant channel on walking tracks the walking rhythm. The
-// generator's step_frequency counts foot contacts (one step = one contact);
-// joint positions repeat once per gait cycle (a left and a right step), so
-// the PAE's frequency is the cycle frequency f_step / 2 (see docs/data.md).
+// Whole latent windows of locomotion with their oracles (Hz).
+struct GaitWindows {
+  std::vector<int64_t> rows;        // rows of latents.h5
+  std::vector<int32_t> motion;      // their motions
+  std::vector<double> cycle, step;  // f_step / 2 and f_step of the motion
+};
+
+// F (Hz) of latent channel `channel` of `c` on `w`'s windows.
+std::vector<double> ChannelF(const RowMatrixXf& afb,
+                             int c,
+                             int channel,
+                             const GaitWindows& w) {
+  std::vector<double> f;
+  for (int64_t i : w.rows) f.push_back(afb(i, c + channel));
+  return f;
+}
+
+// Pearson correlation of x and y (same length, >= 2).
+double Pearson(const std::vector<double>& x, const std::vector<double>& y) {
+  const size_t n = x.size();
+  double mx = 0, my = 0;
+  for (size_t i = 0; i < n; ++i) mx += x[i] / n, my += y[i] / n;
+  double sxy = 0, sxx = 0, syy = 0;
+  for (size_t i = 0; i < n; ++i) {
+    sxy += (x[i] - mx) * (y[i] - my);
+    sxx += (x[i] - mx) * (x[i] - mx);
+    syy += (y[i] - my) * (y[i] - my);
+  }
+  return sxy / std::sqrt(sxx * syy + 1e-300);
+}
+
+// Share of windows i with |f[i] - oracle[i]| <= tolerance.
+double HitRate(const std::vector<double>& f,
+               const std::vector<double>& oracle,
+               double tolerance) {
+  int hits = 0;
+  for (size_t i = 0; i < f.size(); ++i)
+    hits += std::abs(f[i] - oracle[i]) <= tolerance;
+  return double(hits) / f.size();
+}
+
+// The best HitRate of a constant F on the PAE's band [0.5, 10] Hz.
+double BestConstantHitRate(const std::vector<double>& oracle,
+                           double tolerance) {
+  double best = 0;
+  for (int k = 50; k <= 1000; ++k)
+    best = std::max(
+        best,
+        HitRate(
+            std::vector<double>(oracle.size(), 0.01 * k), oracle, tolerance));
+  return best;
+}
+
+// The cycle oracle with the motions' frequencies shuffled among them.
+std::vector<double> ShuffledOracle(const GaitWindows& w) {
+  std::map<int32_t, double> by_motion;
+  for (size_t i = 0; i < w.rows.size(); ++i)
+    by_motion[w.motion[i]] = w.cycle[i];
+  std::vector<double> values;
+  for (const auto& [m, f] : by_motion) values.push_back(f);
+  std::shuffle(values.begin(), values.end(), std::mt19937(1));
+  size_t k = 0;
+  for (auto& [m, f] : by_motion) f = values[k++];
+  std::vector<double> shuffled;
+  for (int32_t m : w.motion) shuffled.push_back(by_motion[m]);
+  return shuffled;
+}
+
+// The channel of `c` whose F correlates best with the cycle oracle on
+// sets[0]; prints every channel's figures on `all`, sets[0] and sets[1].
+int PickChannel(const RowMatrixXf& afb,
+                int c,
+                const GaitWindows (&sets)[2],
+                const GaitWindows& all,
+                double tolerance) {
+  std::printf(
+      "%zu whole windows (%zu held out); cycle oracle %.2f-%.2f Hz\n"
+      "channel  mean A  mean F  |F-f_step/2|<=%.2f: all  held out  "
+      "|F-f_step|<=%.2f  r(select)  r(held out)\n",
+      all.rows.size(),
+      sets[1].rows.size(),
+      *std::min_element(all.cycle.begin(), all.cycle.end()),
+      *std::max_element(all.cycle.begin(), all.cycle.end()),
+      tolerance,
+      tolerance);
+  int channel = 0;
+  std::vector<double> select_r(c);
+  for (int k = 0; k < c; ++k) {
+    const std::vector<double> f = ChannelF(afb, c, k, all),
+                              f_held = ChannelF(afb, c, k, sets[1]);
+    select_r[k] = Pearson(ChannelF(afb, c, k, sets[0]), sets[0].cycle);
+    if (select_r[k] > select_r[channel]) channel = k;
+    double a = 0;
+    for (int64_t i : all.rows) a += afb(i, k) / all.rows.size();
+    std::printf(
+        "%7d  %6.3f  %6.2f  %26.0f%%  %8.0f%%  %15.0f%%  %9.2f  %11.2f\n",
+        k,
+        a,
+        std::accumulate(f.begin(), f.end(), 0.0) / f.size(),
+        100 * HitRate(f, all.cycle, tolerance),
+        100 * HitRate(f_held, sets[1].cycle, tolerance),
+        100 * HitRate(f, all.step, tolerance),
+        select_r[k],
+        Pearson(f_held, sets[1].cycle));
+  }
+  return channel;
+}
+
+// The PAE has a channel whose F is the gait-cycle frequency. The oracle:
+// the generator's step_frequency counts foot contacts (one step = one
+// contact, synth.h); a joint's position repeats once per gait cycle, a left
+// and a right step (locomotion.cc: the legs and arms follow cos 2π·phase,
+// phase in strides at f_step / 2; only the pelvis height bobs at f_step),
+// so the oracle is f_cycle = f_step / 2 (docs/data.md).
+// Walking alone draws f_step in [1.6, 2.06] Hz (locomotion.cc DrawWalk): a
+// cycle of 0.80-1.03 Hz that a constant F = 0.9 Hz meets within 0.25 Hz on
+// every window. Running (DrawRun, f_step 2.75-3.06 Hz) adds cycles of
+// 1.38-1.53 Hz, so no constant meets the oracle on even 80% of the windows
+// (asserted, with the other ways the test can fail: F = f_step, a shuffled
+// oracle). The channel: the one whose F correlates best with the oracle on
+// alternate clips of each action; the figures that must pass are taken on
+// the other clips. The largest mean amplitude is no rule: with seed=9 that
+// channel has a mean F of 0.54 Hz and no hit. F is a power-weighted mean of
+// 0.5 Hz bins, so even a pure sinusoid at 0.8 Hz reads 0.84-1.28 Hz with its
+// phase: 0.25 Hz is tight. The rhythm is in the features themselves: an
+// untrained PAE (pae.steps=1) also passes (98%), so this guards the
+// windows, the FFT layer and the cycle-vs-step oracle, not training quality.
 TEST(Manifold, WalkingFrequencyFollowsTheGaitCycle) {
+  constexpr int kC = 8;                // latent channels
+  constexpr double kTolerance = 0.25;  // Hz
   const std::string work = testing::TestDir();
   const auto r = testing::RunComand(Args(Smoke(),
                                          work,
-                                         {"ingest.synthetic.actions=[walk]",
+                                         {"ingest.synthetic.actions=[walk,run]",
                                           "ingest.synthetic.num_motions=60",
                                           "pae.steps=1200",
                                           "pae.hidden_channels=22",
@@ -171,38 +298,65 @@ TEST(Manifold, WalkingFrequencyFollowsTheGaitCycle) {
   const stages::MotionStore store =
       stages::ReadMotionStore(work + "/ingest/motions.h5");
   Hdf5Reader latents(work + "/latents/latents.h5");
-  const RowMatrixXf afb = latents.ReadMatrixF32("/afb", 24);
+  const RowMatrixXf afb = latents.ReadMatrixF32("/afb", 3 * kC);
   const auto motion = latents.ReadI32("/window_motion");
   const auto clamped = latents.ReadI32("/window_clamped");
-  std::vector<int64_t> rows;  // whole windows inside a clip
+  // Whole windows (no edge-replicated frame); [0] picks the channel, [1]
+  // is held out: alternate clips of each action.
+  std::vector<int> half(store.motions.size());
+  std::map<int32_t, int> clips;
+  for (size_t m = 0; m < store.motions.size(); ++m)
+    half[m] = clips[store.motions[m].content]++ % 2;
+  GaitWindows all, sets[2];
   for (int64_t i = 0; i < afb.rows(); ++i) {
-    if (clamped[i] == 0) rows.push_back(i);
+    if (clamped[i] != 0) continue;
+    const double f_step = store.motions[motion[i]].step_frequency;
+    ASSERT_TRUE(std::isfinite(f_step)) << "motion " << motion[i];
+    for (GaitWindows* w : {&all, &sets[half[motion[i]]]}) {
+      w->rows.push_back(i);
+      w->motion.push_back(motion[i]);
+      w->cycle.push_back(f_step / 2);
+      w->step.push_back(f_step);
+    }
   }
-  ASSERT_GT(rows.size(), 50u);
-  Eigen::VectorXd amplitude = Eigen::VectorXd::Zero(8);
-  for (int64_t i : rows)
-    amplitude += afb.row(i).head(8).transpose().cast<double>();
-  Eigen::Index channel = 0;
-  amplitude.maxCoeff(&channel);
-  int cycle_hits = 0, step_hits = 0;
-  for (int64_t i : rows) {
-    const double f = afb(i, 8 + channel),
-                 f_step = store.motions[motion[i]].step_frequency;
-    cycle_hits += std::abs(f - f_step / 2) <= 0.5;
-    step_hits += std::abs(f - f_step) <= 0.5;
-  }
-  const double cycle = double(cycle_hits) / rows.size(),
-               step = double(step_hits) / rows.size();
-  RecordProperty("within_half_hz_of_cycle", std::to_string(cycle));
-  RecordProperty("within_half_hz_of_step", std::to_string(step));
+  ASSERT_GE(sets[0].rows.size(), 40u);
+  ASSERT_GE(sets[1].rows.size(), 40u);
+
+  const int channel = PickChannel(afb, kC, sets, all, kTolerance);
+  const std::vector<double> f = ChannelF(afb, kC, channel, sets[1]);
+  const double cycle = HitRate(f, sets[1].cycle, kTolerance),
+               cycle_all = HitRate(
+                   ChannelF(afb, kC, channel, all), all.cycle, kTolerance),
+               step = HitRate(f, sets[1].step, kTolerance),
+               shuffled = HitRate(f, ShuffledOracle(sets[1]), kTolerance),
+               constant = BestConstantHitRate(sets[1].cycle, kTolerance),
+               pearson = Pearson(f, sets[1].cycle);
+  RecordProperty("channel", channel);
+  RecordProperty("within_quarter_hz_of_cycle", std::to_string(cycle));
+  RecordProperty("within_quarter_hz_of_cycle_all", std::to_string(cycle_all));
+  RecordProperty("within_quarter_hz_of_step", std::to_string(step));
+  RecordProperty("within_quarter_hz_of_shuffled", std::to_string(shuffled));
+  RecordProperty("best_constant_within_quarter_hz", std::to_string(constant));
+  RecordProperty("pearson_r_cycle", std::to_string(pearson));
   std::printf(
-      "dominant channel %d: |F - f_step/2| <= 0.5 Hz on %.0f%%, |F - f_step| "
-      "<= 0.5 Hz on %.0f%% of %zu windows\n",
-      static_cast<int>(channel),
+      "channel %d on held-out windows: |F - f_step/2| <= %.2f Hz on %.0f%% "
+      "(all whole windows %.0f%%), r = %.2f; the same bound: f_step %.0f%%, "
+      "shuffled oracle %.0f%%, best constant F %.0f%%\n",
+      channel,
+      kTolerance,
       100 * cycle,
+      100 * cycle_all,
+      pearson,
       100 * step,
-      rows.size());
+      100 * shuffled,
+      100 * constant);
   EXPECT_GE(cycle, 0.8);
+  EXPECT_GE(cycle_all, 0.8);
+  EXPECT_GE(pearson, 0.8);
+  // The test can fail: these would pass it if they were >= 0.8.
+  EXPECT_LT(step, 0.8);
+  EXPECT_LT(shuffled, 0.8);
+  EXPECT_LT(constant, 0.8);
 }
 
 TEST(Clusters, SmokeReportTableAndPictures) {
