@@ -1,12 +1,20 @@
 #include "stages/pae/pae_options.h"
 
+#include <stdexcept>
+
 namespace comand::stages {
 
 const OptionList<PaeOptions>& PaeOptionFields() {
   using O = PaeOptions;
   static const OptionList<O> list =
       OptionList<O>()
-          .Add(COMAND_NOT_KEY(O, input_channels, "D: from the data"))
+          .Add(COMAND_OPTION(O,
+                             input,
+                             "channels of the 263-d feature the PAE reads: "
+                             "position (0..66, the paper), velocity (root + "
+                             "joint velocities, DeepPhase) or both")
+                   .OneOf({"position", "position_velocity", "velocity"}))
+          .Add(COMAND_NOT_KEY(O, input_channels, "D: from input"))
           .Add(COMAND_OPTION(O,
                              hidden_channels,
                              "H: encoder/decoder width (D / 3 in the "
@@ -44,12 +52,32 @@ const OptionList<PaeOptions>& PaeOptionFields() {
                              weight_decay,
                              "base of the normalised multiplicative decay")
                    .Ge(0))
+          .Add(COMAND_OPTION(O,
+                             seed,
+                             "0: the run's seed; else the PAE's own (weights "
+                             "and batches)")
+                   .Ge(0))
           .Derive([](O* o) {
+            o->input_channels =
+                static_cast<int64_t>(PaeInputChannels(o->input).size());
             o->window_seconds = static_cast<double>(o->window_length - 1) /
                                 20.0;  // the store is at 20 fps
           })
           .Checked([](const O& o, const ConfigNode& n) { o.Check(n); });
   return list;
+}
+
+std::vector<int> PaeInputChannels(const std::string& input) {
+  std::vector<int> channels;
+  const bool position = input == "position" || input == "position_velocity";
+  const bool velocity = input == "velocity" || input == "position_velocity";
+  if (!position && !velocity)
+    throw std::invalid_argument("unknown PAE input '" + input + "'");
+  for (int c = 0; c < (position ? 67 : 4); ++c) channels.push_back(c);
+  if (velocity) {
+    for (int c = 193; c < 259; ++c) channels.push_back(c);
+  }
+  return channels;
 }
 
 std::vector<OptionDoc> PaeOptionDocs() { return PaeOptionFields().Docs("pae"); }

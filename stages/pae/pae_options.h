@@ -14,8 +14,11 @@
 namespace comand::stages {
 
 struct PaeOptions {
+  std::string input =
+      "position";  // position | position_velocity | velocity: which channels
+                   // of the 263-d feature the PAE reads (PaeInputChannels)
   int64_t input_channels =
-      67;  // D: the motion feature x~ (models.md §0); from the data, not a key
+      67;  // D: the number of input channels; from `input`, not a key
   int64_t hidden_channels =
       22;  // H: encoder/decoder width (D / 3 in the reference)
   int64_t latent_channels =
@@ -31,6 +34,8 @@ struct PaeOptions {
   double lr = 1e-4;  // peak learning rate (cosine to lr_min, models.md §1.3)
   double lr_min = 1e-7;        // learning rate at the end of the period
   double weight_decay = 1e-4;  // base of the normalised multiplicative decay
+  int64_t seed = 0;  // 0: the run's seed; else the PAE's own (initial weights
+                     // and batches), so an ablation can vary it alone
 
   // Throws InputError naming the config line and `pae.<key>` of the first bad
   // field: sizes > 0, window_length odd, lr > 0, 0 <= lr_min <= lr,
@@ -42,7 +47,15 @@ struct PaeOptions {
   Json ToJson() const;
 };
 
-// Reads the `pae` section (absent keys keep their defaults) and checks it.
+// The feature channels (indices into the 263-d HumanML3D feature,
+// humanml3d-format.md) of PAE input `input`: "position" = root (4) + RIC
+// (63), dims 0..66 (models.md §1.4, the default); "velocity" = root (4) +
+// the 22 local joint velocities, dims 193..258 (DeepPhase's input, 70);
+// "position_velocity" = both (133). Throws std::invalid_argument otherwise.
+std::vector<int> PaeInputChannels(const std::string& input);
+
+// Reads the `pae` section (absent keys keep their defaults) and checks it;
+// input_channels follows `input`.
 PaeOptions ReadPaeOptions(const ConfigNode& node);
 // The fields of the `pae` section (input_channels and window_seconds are not
 // keys).

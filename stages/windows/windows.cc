@@ -51,10 +51,24 @@ std::vector<float> GatherWindows(
     const WindowSet& set,
     const std::vector<int64_t>& indices,
     int window_length) {
+  std::vector<int> channels(kMotionFeatureDims);
+  for (int c = 0; c < kMotionFeatureDims; ++c) channels[c] = c;
+  return GatherWindows(
+      features, mean, std, set, indices, window_length, channels);
+}
+
+std::vector<float> GatherWindows(
+    const std::vector<const RowMatrixXf*>& features,
+    const Eigen::VectorXf& mean,
+    const Eigen::VectorXf& std,
+    const WindowSet& set,
+    const std::vector<int64_t>& indices,
+    int window_length,
+    const std::vector<int>& channels) {
   const int64_t count =
       indices.empty() ? set.size() : static_cast<int64_t>(indices.size());
   const int64_t half = window_length / 2;
-  const int d = kMotionFeatureDims;
+  const int64_t d = static_cast<int64_t>(channels.size());
   std::vector<float> out(static_cast<size_t>(count) * d * window_length);
   for (int64_t w = 0; w < count; ++w) {
     const int64_t i = indices.empty() ? w : indices[w];
@@ -64,8 +78,10 @@ std::vector<float> GatherWindows(
     for (int64_t k = 0; k < window_length; ++k) {
       const int64_t frame =
           std::clamp<int64_t>(set.centre[i] - half + k, 0, n - 1);
-      for (int c = 0; c < d; ++c)
-        dst[c * window_length + k] = (f(frame, c) - mean[c]) / std[c];
+      for (int64_t j = 0; j < d; ++j) {
+        const int c = channels[j];
+        dst[j * window_length + k] = (f(frame, c) - mean[c]) / std[c];
+      }
     }
   }
   return out;

@@ -52,6 +52,16 @@ std::vector<float> GatherWindows(
     const WindowSet& set,
     const std::vector<int64_t>& indices,
     int window_length);
+// The same for the feature channels `channels` (indices into the 263 dims,
+// each normalised with its Mean/Std): [indices.size(), channels.size(), Tw].
+std::vector<float> GatherWindows(
+    const std::vector<const RowMatrixXf*>& features,
+    const Eigen::VectorXf& mean,
+    const Eigen::VectorXf& std,
+    const WindowSet& set,
+    const std::vector<int64_t>& indices,
+    int window_length,
+    const std::vector<int>& channels);
 
 constexpr int kMotionFeatureDims = 67;  // models.md §0: root (4) + RIC (63)
 

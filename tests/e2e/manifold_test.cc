@@ -88,6 +88,24 @@ TEST(Manifold, SmokeRunsToLatentsAndReusesEverything) {
   ASSERT_EQ(second.status, 0) << second.output;
   EXPECT_NE(second.output.find("0 stages ran, 4 reused"), std::string::npos)
       << second.output;
+
+  // pae.seed alone reseeds the PAE: ingest and windows are reused, and
+  // pae.seed equal to the run's seed (smoke: 7) gives the run's model back.
+  const Json model = ReadJson(work + "/pae/stage.json")["outputs"];
+  auto with_pae_seed = [&](int seed) {
+    std::vector<std::string> sets = kSmall;
+    sets.push_back("pae.seed=" + std::to_string(seed));
+    const auto r = testing::RunComand(
+        "run " + Smoke() + " --workdir " + work + " --until pae --set " +
+        sets[0] + " --set " + sets[1] + " --set " + sets[2] + " --set " +
+        sets[3]);
+    EXPECT_EQ(r.status, 0) << r.output;
+    EXPECT_NE(r.output.find("1 stages ran, 2 reused"), std::string::npos)
+        << r.output;
+    return ReadJson(work + "/pae/stage.json")["outputs"];
+  };
+  EXPECT_NE(with_pae_seed(2), model);
+  EXPECT_EQ(with_pae_seed(7), model);
 }
 
 TEST(Manifold, KilledTrainingResumesToIdenticalModelAndLatents) {

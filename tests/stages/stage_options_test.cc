@@ -202,10 +202,10 @@ const Golden
              R"({"train_stride":3,"window_length":31})",
              R"({"train_stride":5,"window_length":41})"},
             {"pae",
-             R"({"batch_size":32,"epochs":10,"hidden_channels":22,"latent_channels":8,"lr":0.0001,"lr_min":1e-07,"steps":0,"weight_decay":0.0001,"window_length":41,"window_seconds":2.0})",
-             R"({"batch_size":16,"epochs":4,"hidden_channels":12,"latent_channels":5,"lr":0.002,"lr_min":1e-05,"steps":100,"weight_decay":0.5,"window_length":31,"window_seconds":1.5})",
-             R"({"batch_size":16,"epochs":4,"hidden_channels":12,"latent_channels":5,"lr":0.002,"lr_min":1e-05,"steps":100,"weight_decay":0.5,"window_length":31,"window_seconds":1.5})",
-             R"({"batch_size":32,"epochs":10,"hidden_channels":8,"latent_channels":4,"lr":0.001,"lr_min":1e-07,"steps":300,"weight_decay":0.0001,"window_length":41,"window_seconds":2.0})"},
+             R"({"batch_size":32,"epochs":10,"hidden_channels":22,"input":"position","latent_channels":8,"lr":0.0001,"lr_min":1e-07,"seed":0,"steps":0,"weight_decay":0.0001,"window_length":41,"window_seconds":2.0})",
+             R"({"batch_size":16,"epochs":4,"hidden_channels":12,"input":"position","latent_channels":5,"lr":0.002,"lr_min":1e-05,"seed":0,"steps":100,"weight_decay":0.5,"window_length":31,"window_seconds":1.5})",
+             R"({"batch_size":16,"epochs":4,"hidden_channels":12,"input":"position","latent_channels":5,"lr":0.002,"lr_min":1e-05,"seed":0,"steps":100,"weight_decay":0.5,"window_length":31,"window_seconds":1.5})",
+             R"({"batch_size":32,"epochs":10,"hidden_channels":8,"input":"position","latent_channels":4,"lr":0.001,"lr_min":1e-07,"seed":0,"steps":300,"weight_decay":0.0001,"window_length":41,"window_seconds":2.0})"},
             {"clusters", R"({"ablation":true,"features":"afb","k":30,"max_iter":300,"n_init":10,"perplexity":30.0,"subset":"auto","tol":0.0001,"tsne_iterations":1000})", R"({"ablation":false,"features":"pca_raw","k":7,"max_iter":50,"n_init":2,"perplexity":12.5,"subset":"all","tol":0.001,"tsne_iterations":250})", R"({"ablation":false,"features":"pca_raw","k":7,"max_iter":50,"n_init":2,"perplexity":12.5,"subset":"all","tol":0.001,"tsne_iterations":250})", R"({"ablation":true,"features":"afb","k":12,"max_iter":300,"n_init":4,"perplexity":30.0,"subset":"auto","tol":0.0001,"tsne_iterations":400})"},
             {"l2m",
              R"({"batch_size":32,"blank_probability":0.2,"dropout":0.1,"epochs":300,"ff_dim":1024,"lr":0.0001,"max_frames":196,"model_dim":256,"num_heads":4,"num_layers":6,"similarity_weight":1e-05,"steps":0,"weight_decay":0.01})",
@@ -287,7 +287,7 @@ TEST(StageOptions, EachFieldListNamesEveryMember) {
             AggregateArity<report::ReportOptions>());
   // The arity itself: 12 members of ingest (bvh and synthetic one each).
   EXPECT_EQ(AggregateArity<stages::IngestOptions>(), 12u);
-  EXPECT_EQ(AggregateArity<stages::PaeOptions>(), 11u);
+  EXPECT_EQ(AggregateArity<stages::PaeOptions>(), 13u);
 }
 
 // The error of reading `yaml` through `read`, "" when none.
@@ -397,11 +397,13 @@ TEST(StageOptions, SetGoesThroughTheSchema) {
 
 TEST(StageOptions, DocsListTheKeysOnly) {
   const std::vector<OptionDoc> pae = stages::PaeOptionDocs();
-  ASSERT_EQ(pae.size(), 9u);  // not input_channels nor window_seconds
-  EXPECT_EQ(pae[2].key, "window_length");
-  EXPECT_EQ(pae[2].type, "int64");
-  EXPECT_EQ(pae[2].default_value, "41");
-  EXPECT_EQ(pae[2].range, ">= 3, odd");
+  ASSERT_EQ(pae.size(), 11u);  // not input_channels nor window_seconds
+  EXPECT_EQ(pae[0].key, "input");
+  EXPECT_EQ(pae[0].default_value, "\"position\"");
+  EXPECT_EQ(pae[3].key, "window_length");
+  EXPECT_EQ(pae[3].type, "int64");
+  EXPECT_EQ(pae[3].default_value, "41");
+  EXPECT_EQ(pae[3].range, ">= 3, odd");
   const std::vector<OptionDoc> ingest = stages::IngestOptionDocs();
   EXPECT_EQ(ingest.back().section, "ingest.synthetic");
   EXPECT_EQ(ingest.back().key, "random_placement");

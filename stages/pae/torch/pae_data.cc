@@ -18,9 +18,7 @@ stages::WindowSet ReadSet(const Hdf5Reader& r, const std::string& group) {
 }  // namespace
 
 stages::PaeOptions PaeOptionsOf(const RunContext& context) {
-  stages::PaeOptions o = stages::ReadPaeOptions(context.config->Section("pae"));
-  o.input_channels = stages::kMotionFeatureDims;
-  return o;
+  return stages::ReadPaeOptions(context.config->Section("pae"));
 }
 
 PaeData LoadPaeData(const RunContext& context,
@@ -29,6 +27,7 @@ PaeData LoadPaeData(const RunContext& context,
   d.store = stages::ReadMotionStore(
       (context.InputDir("ingest") / "motions.h5").string());
   for (const auto& m : d.store.motions) d.features.push_back(&m.features);
+  d.channels = stages::PaeInputChannels(options.input);
   const std::string path =
       (context.InputDir("windows") / "windows.h5").string();
   const Hdf5Reader r(path);
@@ -60,11 +59,11 @@ torch::Tensor PaeData::Gather(const stages::WindowSet& set,
                               const std::vector<int64_t>& indices,
                               torch::Device device) const {
   std::vector<float> flat = stages::GatherWindows(
-      features, store.mean, store.std, set, indices, window_length);
+      features, store.mean, store.std, set, indices, window_length, channels);
   const int64_t n = static_cast<int64_t>(indices.size());
   torch::Tensor t =
       torch::from_blob(flat.data(),
-                       {n, stages::kMotionFeatureDims, window_length},
+                       {n, static_cast<int64_t>(channels.size()), window_length},
                        torch::kFloat32);
   return t.to(device, /*non_blocking=*/false, /*copy=*/true);
 }

@@ -19,8 +19,10 @@ struct PaeData {
   std::vector<const RowMatrixXf*> features;  // per motion, into store
   stages::WindowSet train, latent;
   int window_length = 0;
+  std::vector<int> channels;  // stages::PaeInputChannels(pae.input)
 
-  // The normalised windows `indices` of `set`: [n, 67, Tw] f32 on `device`.
+  // The normalised windows `indices` of `set`: [n, D, Tw] f32 on `device`
+  // (D = channels.size()).
   torch::Tensor Gather(const stages::WindowSet& set,
                        const std::vector<int64_t>& indices,
                        torch::Device device) const;
@@ -31,7 +33,7 @@ struct PaeData {
 PaeData LoadPaeData(const RunContext& context,
                     const stages::PaeOptions& options);
 
-// Reads the `pae` section of the run's config, with input_channels set.
+// Reads the `pae` section of the run's config.
 stages::PaeOptions PaeOptionsOf(const RunContext& context);
 
 }  // namespace comand::torch_stages

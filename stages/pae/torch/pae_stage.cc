@@ -38,7 +38,8 @@ struct EvalResult {
 // The reconstruction error over the windows `indices` of `set`, in one pass:
 // the MSE over all elements, and in joint space the RIC dims 4..66 (21
 // root-relative joints, models.md §0) denormalised with the store's Std, per
-// joint the Euclidean error averaged over joints, frames and windows.
+// joint the Euclidean error averaged over joints, frames and windows (NaN
+// when the input has no positions, pae.input velocity).
 EvalResult Evaluate(PeriodicAutoencoder model,
                     const PaeData& data,
                     const stages::WindowSet& set,
@@ -54,6 +55,7 @@ EvalResult Evaluate(PeriodicAutoencoder model,
           const_cast<float*>(ric_std.data()), {1, 63, 1}, torch::kFloat32)
           .clone()
           .to(device);
+  const bool positions = data.channels.size() >= 67 && data.channels[66] == 66;
   double squared = 0, joint = 0;
   int64_t elements = 0, joints = 0;
   for (size_t b = 0; b < indices.size(); b += kEvalBatch) {
@@ -64,6 +66,7 @@ EvalResult Evaluate(PeriodicAutoencoder model,
     const torch::Tensor err = model->forward(x).reconstruction - x;
     squared += err.pow(2).sum().item<double>();
     elements += x.numel();
+    if (!positions) continue;
     const torch::Tensor metres = err.slice(1, 4, 67) * scale;
     const torch::Tensor per_joint =
         metres.reshape({x.size(0), 21, 3, x.size(2)}).pow(2).sum(2).sqrt();
@@ -72,7 +75,7 @@ EvalResult Evaluate(PeriodicAutoencoder model,
   }
   model->train();
   r.mse = squared / static_cast<double>(elements);
-  r.joint_mm = 1000.0 * joint / static_cast<double>(joints);
+  if (positions) r.joint_mm = 1000.0 * joint / static_cast<double>(joints);
   return r;
 }
 
@@ -144,12 +147,13 @@ StageReport RunPaeStage(const RunContext& ctx) {
     LOG(WARNING) << "pae: no validation motions; the last epoch is kept and "
                     "val_loss is null";
 
-  torch::manual_seed(ctx.seed);
+  const uint64_t seed = options.seed > 0 ? options.seed : ctx.seed;
+  torch::manual_seed(seed);
   PeriodicAutoencoder model(options);
   model->to(device);
   const int64_t parameters = CountParameters(*model);
   const TrainLoopSpec spec =
-      PaeLoopSpec(model, options, data, val, ctx.seed, device);
+      PaeLoopSpec(model, options, data, val, seed, device);
   LOG(INFO) << "pae: " << parameters << " parameters, " << num_train
             << " training windows, " << val.size() << " validation windows, "
             << PaeTotalSteps(options, num_train) << " steps ("

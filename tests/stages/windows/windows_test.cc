@@ -8,6 +8,7 @@
 #include "pipeline/engine/registry.h"
 #include "pipeline/engine/runner.h"
 #include "stages/ingest/motion_store.h"
+#include "stages/pae/pae_options.h"
 #include "stages/windows/windows_stage.h"
 #include "tests/testing/test_util.h"
 
@@ -60,6 +61,47 @@ TEST(Windows, GatherIsChannelMajorNormalisedAndClamped) {
       EXPECT_FLOAT_EQ(w[c * 5 + k], (100.f * frames[k] + c - 1.f) / 2.f)
           << c << " " << k;
   }
+}
+
+// The channel-list gather reads the named channels in that order, each with
+// its own Mean/Std; the PAE inputs name the documented 263-d slices.
+TEST(Windows, GatherReadsTheNamedChannels) {
+  RowMatrixXf f(2, 263);
+  for (int t = 0; t < 2; ++t) {
+    for (int c = 0; c < 263; ++c) f(t, c) = 1000.f * t + c;
+  }
+  Eigen::VectorXf mean = Eigen::VectorXf::Zero(263),
+                  std = Eigen::VectorXf::Ones(263);
+  std[200] = 4.f;
+  WindowSet s;
+  s.motion = {0};
+  s.centre = {0};
+  s.clamped = {1};
+  const std::vector<float> w =
+      GatherWindows({&f}, mean, std, s, {}, 3, {200, 5});
+  ASSERT_EQ(w.size(), 2u * 3);
+  // Frames -1, 0, 1 -> 0, 0, 1; channel 200 first, then 5.
+  EXPECT_FLOAT_EQ(w[0], 200.f / 4);
+  EXPECT_FLOAT_EQ(w[2], 1200.f / 4);
+  EXPECT_FLOAT_EQ(w[3], 5.f);
+  EXPECT_FLOAT_EQ(w[5], 1005.f);
+  const std::vector<int> position = PaeInputChannels("position"),
+                         velocity = PaeInputChannels("velocity"),
+                         both = PaeInputChannels("position_velocity");
+  ASSERT_EQ(position.size(), 67u);
+  EXPECT_EQ(position.back(), 66);
+  ASSERT_EQ(velocity.size(), 70u);  // root 4 + 22 joints x 3
+  EXPECT_EQ(velocity[3], 3);
+  EXPECT_EQ(velocity[4], 193);
+  EXPECT_EQ(velocity.back(), 258);
+  ASSERT_EQ(both.size(), 133u);
+  EXPECT_EQ(both[67], 193);
+  EXPECT_THROW(PaeInputChannels("rotation"), std::invalid_argument);
+  EXPECT_EQ(ReadPaeOptions(Config::FromString("x.yaml",
+                                              "pae:\n  input: velocity\n")
+                               .Section("pae"))
+                .input_channels,
+            70);
 }
 
 TEST(WindowsStage, RejectsEvenWindowAndZeroStride) {
