@@ -31,7 +31,7 @@ pae:                      # Periodic Autoencoder (models.md §1, §7 "small")
 clusters:                 # k-means on [A, F, B] (models.md §6), the paper's K
   k: 30
   n_init: 10
-  features: afb           # afb | afb_phase | pca_raw | mean_std
+  features: afb           # afb | afb_speed | afb_phase | pca_raw | mean_std | mean_std_pca
   subset: auto            # all for BVH and synthetic; paper_2to4s for HumanML3D
   ablation: true
   perplexity: 30

@@ -102,6 +102,7 @@ target_compile_options(comand_kmeans_tests PRIVATE -ffp-contract=off)
 comand_add_test(NAME comand_tsne_tests LABEL tsne
   SRCS
     stages/tsne/scatter_plot_test.cc
+    stages/tsne/stick_figures_test.cc
     stages/tsne/tsne_test.cc
   DEPS comand_tsne)
 
@@ -116,7 +117,13 @@ comand_add_test(NAME comand_matching_tests LABEL matching
 # --- the stages (torch-free parts) ------------------------------------------
 comand_add_test(NAME comand_stages_tests LABEL stages
   SRCS
+    stages/clusters/cluster_features_test.cc
+    stages/clusters/cluster_fit_test.cc
     stages/clusters/cluster_naming_test.cc
+    stages/clusters/cluster_outputs_test.cc
+    stages/clusters/cluster_quality_test.cc
+    stages/clusters/outliers_test.cc
+    stages/clusters/pca_test.cc
     stages/evaluate/test_items_test.cc
     stages/ingest/ingest_test.cc
     stages/ingest/splits_test.cc

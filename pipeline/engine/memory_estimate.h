@@ -86,6 +86,10 @@ inline int64_t ClustersBytes(int64_t frames,
   return bytes;
 }
 
+// clusters' PCA of `dims`-d rows (stages/clusters/pca.h): the covariance
+// [dims, dims] f64 and one working copy of it.
+inline int64_t ClustersPcaBytes(int64_t dims) { return 2 * dims * dims * 8; }
+
 // t-SNE of n points (stages/tsne/tsne.h): the exact path (n < exact_below)
 // holds all-pairs affinities, about 40 n^2 bytes; the Barnes-Hut path a
 // sparse P of 3 * perplexity + 1 neighbours per point (value, index and the

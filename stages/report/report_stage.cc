@@ -1,5 +1,6 @@
 #include "stages/report/report_stage.h"
 
+#include <algorithm>
 #include <chrono>
 #include <ctime>
 #include <filesystem>
@@ -57,7 +58,12 @@ Json ClustersSummary(const Json& c) {
                         "ari",
                         "purity",
                         "nmi_verb",
-                        "ablation"}) {
+                        "ablation",
+                        "score",
+                        "fit",
+                        "quality",
+                        "n_outliers",
+                        "name_quality"}) {
     if (c.contains(k)) s[k] = c[k];
   }
   return s;
@@ -87,7 +93,33 @@ class ReportRun {
   std::string gates_hash_;
 };
 
-// Writes table3.md, table1.md and (when evaluate wrote one) multiaction.md;
+// clusters_table1.md: the clusters stage's Table 1 (clusters/table1.md) with
+// the pictures it links (clusters/pictures/ -> pictures/), when the
+// clusters stage wrote one (older outputs have none).
+void CopyClusterTable1(const RunContext& ctx, StageReport* report) {
+  const fs::path clusters = ctx.InputDir("clusters");
+  if (!fs::exists(clusters / "table1.md")) return;
+  WriteFileAtomic((ctx.stage_dir / "clusters_table1.md").string(),
+                  ReadFile((clusters / "table1.md").string()));
+  report->outputs.push_back("clusters_table1.md");
+  if (!fs::is_directory(clusters / "pictures")) return;
+  std::vector<std::string> pictures;
+  for (const auto& e : fs::directory_iterator(clusters / "pictures")) {
+    if (e.is_regular_file() && e.path().extension() == ".png")
+      pictures.push_back(e.path().filename().string());
+  }
+  std::sort(pictures.begin(), pictures.end());
+  fs::remove_all(ctx.stage_dir / "pictures");  // this run's pictures only
+  fs::create_directories(ctx.stage_dir / "pictures");
+  for (const std::string& p : pictures) {
+    WriteFileAtomic((ctx.stage_dir / "pictures" / p).string(),
+                    ReadFile((clusters / "pictures" / p).string()));
+    report->outputs.push_back("pictures/" + p);
+  }
+}
+
+// Writes table3.md, table1.md, clusters_table1.md (with its pictures) and
+// (when evaluate wrote one) multiaction.md;
 // returns the multi-action scores (null when there are none).
 Json WriteTables(const RunContext& ctx,
                  const Json& metrics,
@@ -100,6 +132,7 @@ Json WriteTables(const RunContext& ctx,
   WriteFileAtomic((ctx.stage_dir / "table1.md").string(),
                   ReadFile(table1.string()));
   report->outputs.push_back("table1.md");
+  CopyClusterTable1(ctx, report);
   // Multi-action scoring (older evaluate outputs have none).
   const fs::path multiaction_path =
       ctx.InputDir("evaluate") / "multiaction.json";
@@ -212,7 +245,8 @@ int64_t Memory(const RunContext& ctx) {
   for (const char* f : {"evaluate/metrics.json",
                         "evaluate/multiaction.json",
                         "clusters/report.json",
-                        "clusters/report.md"})
+                        "clusters/report.md",
+                        "clusters/table1.md"})
     bytes += memory::FileBytes((ctx.work_dir / f).string());
   return 8 * bytes;
 }

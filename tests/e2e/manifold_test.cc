@@ -2,10 +2,13 @@
 // `comand` binary, which opens the torch plugin.
 
 #include <algorithm>
+#include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <map>
 #include <random>
 #include <set>
+#include <sstream>
 
 #include <gtest/gtest.h>
 
@@ -14,6 +17,7 @@
 #include "pipeline/core/json_io.h"
 #include "pipeline/core/npy_io.h"
 #include "stages/ingest/motion_store.h"
+#include "stages/kmeans/label_metrics.h"
 #include "stages/windows/windows.h"
 #include "tests/testing/humanml3d_folder.h"
 #include "tests/testing/test_util.h"
@@ -205,6 +209,88 @@ TEST(Manifold, WalkingFrequencyFollowsTheGaitCycle) {
   EXPECT_GE(cycle, 0.8);
 }
 
+// The rows of a TSV file, split at tabs; the header first.
+std::vector<std::vector<std::string>> ReadTsv(const std::string& path) {
+  std::vector<std::vector<std::string>> rows;
+  std::stringstream in(ReadFile(path));
+  for (std::string line; std::getline(in, line);) {
+    std::vector<std::string> cells;
+    std::stringstream ss(line);
+    for (std::string cell; std::getline(ss, cell, '\t');) cells.push_back(cell);
+    rows.push_back(cells);
+  }
+  return rows;
+}
+
+void ExpectPngFile(const std::string& path) {
+  ASSERT_TRUE(fs::exists(path)) << path;
+  const std::string png = ReadFile(path);
+  ASSERT_GT(png.size(), 33u) << path;
+  EXPECT_EQ(png.substr(0, 8), std::string("\x89PNG\r\n\x1a\n", 8)) << path;
+  EXPECT_EQ(png.substr(12, 4), "IHDR") << path;
+}
+
+// labels.tsv, motions.tsv and table1.md of a clusters run with report `j`.
+void ExpectLabelFiles(const std::string& work, const Json& j) {
+  const std::string dir = work + "/clusters/";
+  const auto labels = ReadTsv(dir + "labels.tsv");
+  ASSERT_EQ(labels.size(), j["n_windows"].get<size_t>() + 1);
+  EXPECT_EQ(labels[0],
+            (std::vector<std::string>{"motion",
+                                      "window",
+                                      "start_s",
+                                      "end_s",
+                                      "cluster",
+                                      "cluster_name",
+                                      "distance",
+                                      "outlier"}));
+  const int64_t k = j["k"].get<int64_t>();
+  std::set<std::string> motions;
+  int64_t outliers = 0;
+  for (size_t r = 1; r < labels.size(); ++r) {
+    const auto& row = labels[r];
+    ASSERT_EQ(row.size(), 8u) << "row " << r;
+    motions.insert(row[0]);
+    const double start = std::stod(row[2]), end = std::stod(row[3]);
+    EXPECT_EQ(start, std::stod(row[1]));  // window j stands for second j
+    EXPECT_GT(end, start);
+    EXPECT_LE(end - start, 1.0);
+    const int64_t c = std::stoll(row[4]);
+    ASSERT_GE(c, 0);
+    ASSERT_LT(c, k);
+    EXPECT_EQ(row[5], j["clusters"][c]["name"].get<std::string>());
+    EXPECT_GE(std::stod(row[6]), 0.0);
+    ASSERT_TRUE(row[7] == "0" || row[7] == "1") << row[7];
+    outliers += row[7] == "1";
+  }
+  EXPECT_EQ(outliers, j["n_outliers"].get<int64_t>());
+  const auto per_motion = ReadTsv(dir + "motions.tsv");
+  ASSERT_EQ(per_motion.size(), motions.size() + 1);
+  EXPECT_EQ(
+      per_motion[0],
+      (std::vector<std::string>{"motion", "frames", "seconds", "segments"}));
+  for (size_t r = 1; r < per_motion.size(); ++r) {
+    ASSERT_EQ(per_motion[r].size(), 4u);
+    EXPECT_TRUE(motions.count(per_motion[r][0]));
+    EXPECT_DOUBLE_EQ(std::stod(per_motion[r][2]),
+                     std::stod(per_motion[r][1]) / 20.0);
+    EXPECT_NE(per_motion[r][3].find("0\xe2\x80\x93"), std::string::npos);
+  }
+  // table1.md: k rows, each with its picture.
+  std::stringstream table(ReadFile(dir + "table1.md"));
+  int64_t rows = 0;
+  for (std::string line; std::getline(table, line);) {
+    if (line.size() < 3 || line[0] != '|' || !std::isdigit(line[2])) continue;
+    ++rows;
+    const size_t open = line.find("](");
+    ASSERT_NE(open, std::string::npos) << line;
+    ExpectPngFile(dir + line.substr(open + 2, line.find(')', open) - open - 2));
+  }
+  EXPECT_EQ(rows, k);
+  EXPECT_NE(ReadFile(dir + "table1.md").find("**name quality**"),
+            std::string::npos);
+}
+
 TEST(Clusters, SmokeReportTableAndPictures) {
   const std::string work = testing::TestDir();
   const auto r =
@@ -230,7 +316,28 @@ TEST(Clusters, SmokeReportTableAndPictures) {
         << key;  // far above chance for 12 actions
     EXPECT_LE(j[key].get<double>(), 1.0) << key;
   }
-  ASSERT_EQ(j["ablation"].size(), 4u);
+  // Every feature kind; no afb_paper row at the paper's defaults.
+  ASSERT_EQ(j["ablation"].size(), 6u);
+  const std::map<std::string, int64_t> dims = {{"afb", 12},
+                                               {"afb_speed", 12},
+                                               {"afb_phase", 20},
+                                               {"pca_raw", 12},
+                                               {"mean_std", 134},
+                                               {"mean_std_pca", 12}};
+  for (const Json& a : j["ablation"]) {
+    const std::string kind = a["features"].get<std::string>();
+    ASSERT_TRUE(dims.count(kind)) << kind;
+    EXPECT_EQ(a["dims"].get<int64_t>(), dims.at(kind)) << kind;  // 3C = 12
+    EXPECT_EQ(a["fit"], "all");
+    EXPECT_EQ(a["score"], "all");
+    EXPECT_GT(a["nmi"].get<double>(), 0.1) << kind;
+  }
+  EXPECT_EQ(j["quality"]["all"]["nmi"], j["nmi"]);
+  EXPECT_EQ(j["n_outliers"], 0);
+  ASSERT_TRUE(j["name_quality"].is_number());
+  EXPECT_GE(j["name_quality"].get<double>(), 0.0);
+  EXPECT_LE(j["name_quality"].get<double>(), 1.0);
+  ExpectLabelFiles(work, j);
   Hdf5Reader h(work + "/clusters/clusters.h5");
   EXPECT_EQ(h.Shape("/assignment")[0], j["n_windows"].get<int64_t>());
   EXPECT_EQ(h.Shape("/centroids"), (std::vector<int64_t>{12, 12}));
@@ -256,6 +363,87 @@ TEST(Clusters, SmokeReportTableAndPictures) {
   for (size_t i = 0; i < a.size(); ++i)
     worst = std::max(worst, std::abs(a[i] - b[i]));
   EXPECT_LT(worst, 1e-4f) << "BVH sample does not reproduce its joints (m)";
+}
+
+// fit: train, score: test and outliers: sigma on the smoke run (with test
+// motions: 72 motions split 48/12/12), with pca_raw as the clustered
+// features: every window gets a cluster, the figures are
+// those of the test windows alone, and the flags follow the 2 sigma rule.
+TEST(Clusters, TrainFitTestScoreAndSigmaOutliers) {
+  const std::string work = testing::TestDir();
+  const auto r = testing::RunComand(
+      "-q run " + Smoke() + " --workdir " + work +
+      " --until clusters --set ingest.synthetic.num_motions=72 --set "
+      "ingest.split_fractions=[0.7,0.15,0.15] --set "
+      "pae.steps=150 --set clusters.fit=train --set clusters.score=test --set "
+      "clusters.outliers=sigma --set clusters.outlier_sigma=2 --set "
+      "clusters.features=pca_raw --set clusters.seed=11");
+  ASSERT_EQ(r.status, 0) << r.output;
+  const Json j = ReadJson(work + "/clusters/report.json");
+  EXPECT_EQ(j["fit"], "train");
+  EXPECT_EQ(j["score"], "test");
+  EXPECT_EQ(j["seed"], 11);
+  Hdf5Reader h(work + "/clusters/clusters.h5");
+  EXPECT_EQ(h.Shape("/features")[1], 12);  // pca_raw: 3C
+  ExpectLabelFiles(work, j);               // a cluster for every window
+
+  // The top-level figures are those of the test-split windows alone.
+  const stages::MotionStore store =
+      stages::ReadMotionStore(work + "/ingest/motions.h5");
+  std::map<std::string, const stages::MotionRecord*> by_name;
+  for (const auto& m : store.motions) by_name[m.name] = &m;
+  const auto labels = ReadTsv(work + "/clusters/labels.tsv");
+  std::vector<int32_t> cluster, content;
+  std::map<int64_t, std::vector<double>> distances;
+  int64_t train = 0;
+  for (size_t i = 1; i < labels.size(); ++i) {
+    const stages::MotionRecord& m = *by_name.at(labels[i][0]);
+    train += m.split == stages::Split::kTrain;
+    distances[std::stoll(labels[i][4])].push_back(std::stod(labels[i][6]));
+    if (m.split != stages::Split::kTest) continue;
+    cluster.push_back(std::stoi(labels[i][4]));
+    content.push_back(m.content);
+  }
+  ASSERT_GT(train, 0);
+  ASSERT_LT(train, static_cast<int64_t>(labels.size()) - 1);
+  ASSERT_FALSE(cluster.empty());
+  EXPECT_NEAR(j["nmi"].get<double>(),
+              clusters::NormalizedMutualInfo(cluster, content),
+              1e-12);
+  EXPECT_NEAR(j["ari"].get<double>(),
+              clusters::AdjustedRandIndex(cluster, content),
+              1e-12);
+  EXPECT_EQ(j["quality"]["test"]["nmi"], j["nmi"]);
+  EXPECT_NE(j["quality"]["all"]["nmi"], j["nmi"]);
+  EXPECT_TRUE(j["quality"].contains("all_inliers"));
+  EXPECT_TRUE(j["quality"].contains("test_inliers"));
+
+  // Outliers: d > mean + 2 std of the cluster's distances (printed to 4
+  // decimals, so flags within 1e-3 of the threshold are not checked).
+  int64_t flagged = 0;
+  for (size_t i = 1; i < labels.size(); ++i) {
+    const std::vector<double>& d = distances[std::stoll(labels[i][4])];
+    double mean = 0, var = 0;
+    for (double v : d) mean += v / d.size();
+    for (double v : d) var += (v - mean) * (v - mean) / d.size();
+    const double threshold = mean + 2 * std::sqrt(var),
+                 di = std::stod(labels[i][6]);
+    flagged += labels[i][7] == "1";
+    if (std::abs(di - threshold) > 1e-3) {
+      EXPECT_EQ(labels[i][7] == "1", di > threshold) << "row " << i;
+    }
+  }
+  EXPECT_GT(flagged, 0);
+  int64_t per_cluster = 0;
+  for (const Json& c : j["clusters"])
+    per_cluster += c["outliers"].get<int64_t>();
+  EXPECT_EQ(per_cluster, flagged);
+  // The ablation adds afb as the paper ran it (raw F, fitted on all).
+  ASSERT_EQ(j["ablation"].size(), 7u);
+  EXPECT_EQ(j["ablation"][6]["features"], "afb_paper");
+  EXPECT_EQ(j["ablation"][6]["fit"], "all");
+  EXPECT_EQ(j["ablation"][0]["fit"], "train");
+  EXPECT_EQ(j["ablation"][0]["score"], "test");
 }
 
 }  // namespace

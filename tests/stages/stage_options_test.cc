@@ -252,6 +252,31 @@ TEST(StageOptions, ParamsJsonIsByteIdenticalToTheHandWrittenOne) {
   }
 }
 
+// The clusters keys added after the golden params enter the params only
+// when set away from their defaults (so the paper's configs keep their
+// hashes), and then change them.
+TEST(StageOptions, NewClustersKeysEnterTheParamsWhenSet) {
+  const std::string defaults =
+      ParamsOf("clusters", Config::FromString("x.yaml", "{}"));
+  const std::vector<std::pair<std::string, std::string>> sets = {
+      {"clusters.frequency=log", R"("frequency":"log")"},
+      {"clusters.fit=train", R"("fit":"train")"},
+      {"clusters.score=test", R"("score":"test")"},
+      {"clusters.seed=9", R"("seed":9)"},
+      {"clusters.outliers=sigma", R"("outlier_sigma":3.0,"outliers":"sigma")"}};
+  for (const auto& [set, entry] : sets) {
+    const std::string p =
+        ParamsOf("clusters", Config::FromString("x.yaml", "{}", {set}));
+    EXPECT_NE(p, defaults) << set;
+    EXPECT_NE(p.find(entry), std::string::npos) << set << ": " << p;
+  }
+  // outlier_sigma alone changes nothing without outliers: sigma.
+  EXPECT_EQ(ParamsOf("clusters",
+                     Config::FromString(
+                         "x.yaml", "{}", {"clusters.outlier_sigma=2"})),
+            defaults);
+}
+
 // A new member missing from its struct's field list fails here.
 TEST(StageOptions, EachFieldListNamesEveryMember) {
   EXPECT_EQ(stages::IngestOptionFields().NumMembers(),
@@ -321,8 +346,24 @@ TEST(StageOptions, RulesKeepTheirMessages) {
   EXPECT_EQ(ErrorOf("clusters:\n  k: 0\n", clusters),
             "x.yaml:2: clusters.k: must be > 1, got 0");
   EXPECT_EQ(ErrorOf("clusters:\n  features: raw\n", clusters),
-            "x.yaml:2: clusters.features: must be one of afb | afb_phase | "
-            "pca_raw | mean_std, got 'raw'");
+            "x.yaml:2: clusters.features: must be one of afb | afb_speed | "
+            "afb_phase | pca_raw | mean_std | mean_std_pca, got 'raw'");
+  EXPECT_EQ(ErrorOf("clusters:\n  frequency: ln\n", clusters),
+            "x.yaml:2: clusters.frequency: must be one of raw | log, got 'ln'");
+  EXPECT_EQ(ErrorOf("clusters:\n  fit: test\n", clusters),
+            "x.yaml:2: clusters.fit: must be one of all | train, got 'test'");
+  EXPECT_EQ(ErrorOf("clusters:\n  score: train\n", clusters),
+            "x.yaml:2: clusters.score: must be one of all | test, got 'train'");
+  EXPECT_EQ(ErrorOf("clusters:\n  outliers: 3sigma\n", clusters),
+            "x.yaml:2: clusters.outliers: must be one of none | sigma, got "
+            "'3sigma'");
+  EXPECT_EQ(ErrorOf("clusters:\n  outlier_sigma: 0\n", clusters),
+            "x.yaml:2: clusters.outlier_sigma: must be > 0, got 0");
+  EXPECT_EQ(ErrorOf("clusters:\n  seed: 5\n  features: mean_std_pca\n"
+                    "  frequency: log\n  fit: train\n  score: test\n"
+                    "  outliers: sigma\n  outlier_sigma: 2.5\n",
+                    clusters),
+            "");
   const auto l2m = [](const Config& c) {
     stages::ReadL2mOptions(c.Section("l2m"));
   };

@@ -2,6 +2,7 @@
 // apart, Table 1 copied from the clusters stage, metric gates that fail the
 // run naming the metric, the gate and the value, and the history log.
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -154,6 +155,30 @@ TEST(Gates, PassingGatesWriteTablesAndHistory) {
     ++lines;
   }
   EXPECT_EQ(lines, 2);
+}
+
+TEST(ReportStage, CarriesTheClustersTable1AndItsPictures) {
+  const Fixture f = MakeWork("[]\n");
+  Write(f.work / "clusters" / "table1.md",
+        "# Table 1\n| 0 | walk | ![cluster 0](pictures/cluster_00.png) |\n");
+  Write(f.work / "clusters" / "pictures" / "cluster_00.png", "png 0");
+  Write(f.work / "clusters" / "pictures" / "cluster_01.png", "png 1");
+  const StageReport r = RunReport(f);
+  EXPECT_EQ(ReadFile((f.work / "report" / "clusters_table1.md").string()),
+            ReadFile((f.work / "clusters" / "table1.md").string()));
+  EXPECT_EQ(
+      ReadFile((f.work / "report" / "pictures" / "cluster_01.png").string()),
+      "png 1");
+  for (const char* out : {"clusters_table1.md",
+                          "pictures/cluster_00.png",
+                          "pictures/cluster_01.png"}) {
+    EXPECT_NE(std::find(r.outputs.begin(), r.outputs.end(), out),
+              r.outputs.end())
+        << out;
+  }
+  // The cluster table and ablation stay in table1.md.
+  EXPECT_EQ(ReadFile((f.work / "report" / "table1.md").string()),
+            "# Table 1\n| id | name |\n");
 }
 
 TEST(Gates, FailingGateNamesMetricGateAndValue) {
