@@ -71,8 +71,11 @@ std::vector<uint8_t> SplitMask(const Inputs& in, stages::Split split) {
   return mask;
 }
 
-// Labels, captions and window sets of the clustered rows.
-void LabelRows(const ClustersOptions& o, Inputs* in) {
+// Labels, captions and window sets of the clustered rows; a fit or score
+// set too small for the options is an error naming `config` and the key.
+void LabelRows(const ClustersOptions& o,
+               const std::string& config,
+               Inputs* in) {
   const size_t n = in->rows.size();
   in->motion_tokens = MotionTokens(in->store);
   for (size_t i = 0; i < n; ++i) {
@@ -84,11 +87,21 @@ void LabelRows(const ClustersOptions& o, Inputs* in) {
   in->test = SplitMask(*in, stages::Split::kTest);
   in->fit = o.fit == "train" ? SplitMask(*in, stages::Split::kTrain)
                              : std::vector<uint8_t>(n, 1);
+  const auto count = [](const std::vector<uint8_t>& v) {
+    return std::count(v.begin(), v.end(), uint8_t{1});
+  };
+  if (count(in->fit) <= o.kmeans.k) {
+    throw InputError(config,
+                     "clusters.fit",
+                     "train: " + std::to_string(count(in->fit)) + " of the " +
+                         std::to_string(n) +
+                         " clustered windows belong to train-split motions, "
+                         "too few for k = " +
+                         std::to_string(o.kmeans.k));
+  }
   if (o.score == "test") {
-    if (std::none_of(in->test.begin(), in->test.end(), [](uint8_t t) {
-          return t != 0;
-        })) {
-      throw InputError("clusters",
+    if (count(in->test) == 0) {
+      throw InputError(config,
                        "clusters.score",
                        "test: none of the " + std::to_string(n) +
                            " clustered windows belongs to a test-split motion");
@@ -97,7 +110,9 @@ void LabelRows(const ClustersOptions& o, Inputs* in) {
   }
 }
 
-Inputs ReadInputs(const RunContext& ctx, const ClustersOptions& o) {
+Inputs ReadInputs(const RunContext& ctx,
+                  const ClustersOptions& o,
+                  const std::string& config) {
   Inputs in;
   in.store =
       stages::ReadMotionStore((ctx.InputDir("ingest") / "motions.h5").string());
@@ -114,7 +129,7 @@ Inputs ReadInputs(const RunContext& ctx, const ClustersOptions& o) {
                      std::to_string(in.rows.size()) +
                          " windows for k = " + std::to_string(o.kmeans.k));
   }
-  LabelRows(o, &in);
+  LabelRows(o, config, &in);
   return in;
 }
 
@@ -135,6 +150,7 @@ class ClustersRun {
  public:
   explicit ClustersRun(const Config& config)
       : options_(ReadClustersOptions(config.Section("clusters"))),
+        config_path_(config.path()),
         seed_(options_.seed != 0 ? options_.seed : config.global().seed),
         threads_(config.global().threads),
         window_length_(static_cast<int>(
@@ -171,7 +187,8 @@ class ClustersRun {
                        const std::vector<std::string>& pictures) const;
 
   ClustersOptions options_;
-  uint64_t seed_;  // clusters.seed, or the run's seed when that is 0
+  std::string config_path_;  // for messages
+  uint64_t seed_;            // clusters.seed, or the run's seed when that is 0
   int threads_;
   int window_length_;
 };
@@ -400,7 +417,7 @@ void ClustersRun::WriteLabelFiles(
 }
 
 StageReport ClustersRun::Run(const RunContext& ctx) {
-  const Inputs in = ReadInputs(ctx, options_);
+  const Inputs in = ReadInputs(ctx, options_, config_path_);
   FeatureBuilder features(
       in.store, in.latents, in.rows, in.fit, window_length_);
   const Clustering c =

@@ -363,6 +363,23 @@ TEST(Clusters, SmokeReportTableAndPictures) {
   for (size_t i = 0; i < a.size(); ++i)
     worst = std::max(worst, std::abs(a[i] - b[i]));
   EXPECT_LT(worst, 1e-4f) << "BVH sample does not reproduce its joints (m)";
+
+  // score: test without test-split motions is an error naming the key.
+  const stages::MotionStore store =
+      stages::ReadMotionStore(work + "/ingest/motions.h5");
+  if (store.IndicesOf(stages::Split::kTest).empty()) {
+    const auto no_test = testing::RunComand(
+        "-q run " + Smoke() + " --workdir " + work +
+        " --until clusters --set ingest.synthetic.num_motions=72 --set "
+        "pae.steps=150 --set clusters.score=test");
+    EXPECT_NE(no_test.status, 0);
+    EXPECT_NE(no_test.output.find(
+                  "clusters.score: test: none of the " +
+                  std::to_string(j["n_windows"].get<int64_t>()) +
+                  " clustered windows belongs to a test-split motion"),
+              std::string::npos)
+        << no_test.output;
+  }
 }
 
 // fit: train, score: test and outliers: sigma on the smoke run (with test
