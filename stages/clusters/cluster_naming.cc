@@ -52,8 +52,25 @@ std::string Key(const Term& t) { return t.word + "/" + t.pos; }
 struct TermCounts {
   std::vector<std::map<std::string, double>> in_cluster;  // term -> windows
   std::map<std::string, double> overall;
+  // The same with each window counting the share of its motion's captions
+  // that hold the term: "a person bows" twice and "bends forward in a bow"
+  // once make bow 2/3 and bend 1/3, where presence alone ties them.
+  std::vector<std::map<std::string, double>> share_in_cluster;
+  std::map<std::string, double> share_overall;
   std::vector<double> size;
 };
+
+// Per term of `captions`, the share of the captions that hold it.
+std::map<std::string, double> CaptionShares(
+    const std::vector<std::string>& captions) {
+  std::map<std::string, double> share;
+  for (const std::string& caption : captions) {
+    std::set<std::string> terms;
+    for (const Term& t : Terms(caption)) terms.insert(Key(t));
+    for (const std::string& t : terms) share[t] += 1.0 / captions.size();
+  }
+  return share;
+}
 
 // Counts, per cluster, the windows whose captions contain each term.
 TermCounts CountTerms(
@@ -62,23 +79,23 @@ TermCounts CountTerms(
     const std::vector<const std::vector<std::string>*>& window_captions) {
   TermCounts counts;
   counts.in_cluster.resize(k);
+  counts.share_in_cluster.resize(k);
   counts.size.assign(k, 0.0);
   // Terms of a motion's captions, computed once per distinct caption list.
-  std::map<const std::vector<std::string>*, std::set<std::string>> cache;
+  std::map<const std::vector<std::string>*, std::map<std::string, double>>
+      cache;
   for (size_t i = 0; i < assignment.size(); ++i) {
     const int c = assignment[i];
     counts.size[c] += 1;
     auto it = cache.find(window_captions[i]);
-    if (it == cache.end()) {
-      std::set<std::string> terms;
-      for (const std::string& caption : *window_captions[i]) {
-        for (const Term& t : Terms(caption)) terms.insert(Key(t));
-      }
-      it = cache.emplace(window_captions[i], std::move(terms)).first;
-    }
-    for (const std::string& t : it->second) {
+    if (it == cache.end())
+      it = cache.emplace(window_captions[i], CaptionShares(*window_captions[i]))
+               .first;
+    for (const auto& [t, share] : it->second) {
       counts.in_cluster[c][t] += 1;
       counts.overall[t] += 1;
+      counts.share_in_cluster[c][t] += share;
+      counts.share_overall[t] += share;
     }
   }
   return counts;
@@ -102,9 +119,11 @@ ClusterName NameCluster(const TermCounts& counts, int c, size_t n) {
   const std::map<std::string, double>& terms = counts.in_cluster[c];
   const double size = counts.size[c];
   std::vector<std::pair<double, std::string>> scored, verbs;
-  for (const auto& [term, count] : terms) {
-    const double pc = count / size,
-                 p = counts.overall.at(term) / static_cast<double>(n);
+  // Scores, side and body part from the caption shares; `mixed` from
+  // presence.
+  for (const auto& [term, share] : counts.share_in_cluster[c]) {
+    const double pc = share / size,
+                 p = counts.share_overall.at(term) / static_cast<double>(n);
     if (HasPos(term, "/VERB")) verbs.push_back({pc, term});
     if (pc > p) scored.push_back({pc * std::log(pc / p), term});
   }
@@ -135,11 +154,12 @@ ClusterName NameCluster(const TermCounts& counts, int c, size_t n) {
   std::string name = verb.empty()
                          ? (out.top_words.empty() ? "motion" : out.top_words[0])
                          : WordOf(verb);
+  const std::map<std::string, double>& shares = counts.share_in_cluster[c];
   auto share = [&](const std::string& word) {
     double best = 0;
     for (const char* pos : {"/ADJ", "/ADV", "/NOUN"}) {
-      const auto it = terms.find(word + pos);
-      if (it != terms.end()) best = std::max(best, it->second / size);
+      const auto it = shares.find(word + pos);
+      if (it != shares.end()) best = std::max(best, it->second / size);
     }
     return best;
   };
@@ -148,7 +168,7 @@ ClusterName NameCluster(const TermCounts& counts, int c, size_t n) {
   if (right >= 0.5 && right >= 2 * left) name += " right";
   for (const auto& [score, term] : scored) {
     if (HasPos(term, "/NOUN") && kBodyParts.count(WordOf(term)) &&
-        terms.at(term) / size >= 0.5) {
+        shares.at(term) / size >= 0.5) {
       name += " " + WordOf(term);
       break;
     }

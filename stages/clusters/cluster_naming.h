@@ -3,11 +3,14 @@
 // paper named its 30 clusters by hand; architecture.md §1, issue #5).
 //
 // A term is a lemma with its POS tag ("kick/VERB", "hand/NOUN") from the
-// HumanML3D tokens. For cluster c, p_c(t) is the fraction of its windows
-// whose motion has a caption containing t, and p(t) the same over all
-// clustered windows. A term is distinctive for c when p_c(t) > p(t); its
-// score is p_c(t) * log(p_c(t) / p(t)) (the term's contribution to the KL
-// divergence of the cluster's term distribution from the whole set's).
+// HumanML3D tokens. For cluster c, p_c(t) is the mean over its windows of
+// the share of the window's motion's captions that contain t, and p(t) the
+// same over all clustered windows (so a verb two of three captions use
+// outranks a synonym one uses). A term is distinctive for c when
+// p_c(t) > p(t); its score is p_c(t) * log(p_c(t) / p(t)) (the term's
+// contribution to the KL divergence of the cluster's term distribution from
+// the whole set's). The side and body-part rules below use the same shares;
+// `mixed` counts the windows with the verb in any caption.
 //
 // The name is the best-scoring verb (falling back to the most frequent verb),
 // followed by a side ("left", "right", when one dominates: p_c >= 0.5 and at

@@ -42,5 +42,25 @@ TEST(ClusterNaming, NamesVerbSideAndBodyPartWithSuffixesForDuplicates) {
   for (const auto& name : n) EXPECT_LE(name.top_words.size(), 5u);
 }
 
+// The verb most of a motion's captions use names the cluster, not a synonym
+// one caption uses, although every window has both in some caption.
+TEST(ClusterNaming, TheVerbOfMostCaptionsWinsOverASynonym) {
+  const std::vector<std::string> bow = {
+      "a/DET person/NOUN bow/VERB energetically/ADV",
+      "an/DET energetic/ADJ person/NOUN bow/VERB from/ADP the/DET waist/NOUN",
+      "someone/PRON bend/VERB forward/ADV in/ADP a/DET bow/NOUN"};
+  const std::vector<std::string> walk = {"a/DET man/NOUN walk/VERB"};
+  std::vector<int32_t> assignment;
+  std::vector<const std::vector<std::string>*> captions;
+  for (int i = 0; i < 10; ++i) {
+    assignment.push_back(i % 2);
+    captions.push_back(i % 2 ? &walk : &bow);
+  }
+  const std::vector<ClusterName> n = NameClusters(assignment, 2, captions);
+  EXPECT_EQ(n[0].name, "bow");
+  EXPECT_FALSE(n[0].mixed);
+  EXPECT_EQ(n[1].name, "walk");
+}
+
 }  // namespace
 }  // namespace comand::clusters
