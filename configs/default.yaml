@@ -21,7 +21,8 @@ windows:
   train_stride: 5         # frames between training-window centres (1 in the paper; 5 on CPU)
 
 pae:                      # Periodic Autoencoder (models.md §1, §7 "small")
-  hidden_channels: 22
+  input: position_velocity  # positions + joint velocities (133-d): best of the ablation (docs/results.md); the paper: position
+  hidden_channels: 44     # D / 3 (the paper, with position: 22)
   latent_channels: 8      # latent [A, F, B] is 24-d
   window_length: 41       # 2 s at 20 fps + 1
   batch_size: 32
@@ -33,7 +34,13 @@ pae:                      # Periodic Autoencoder (models.md §1, §7 "small")
 clusters:                 # k-means on [A, F, B] (models.md §6), the paper's K
   k: 30
   n_init: 10
-  features: afb           # afb | afb_speed | afb_phase | pca_raw | mean_std | mean_std_pca
+  features: afb           # [A, F, B] (with pae.input position_velocity the best of the ablation, docs/results.md)
+                          # afb | afb_speed | afb_phase | pca_raw | mean_std | mean_std_pca
+  frequency: raw          # raw | log: how F enters (the paper: raw)
+  fit: all                # all | train: the windows k-means is fitted on (the paper: all)
+  score: test             # figures on the test-split motions (the PAE never trained on them)
+  outliers: sigma         # windows > 3 std from their centroid are left out of the label figures (the paper: by hand)
+  outlier_sigma: 3.0
   subset: auto            # all for BVH and synthetic; paper_2to4s for HumanML3D
   ablation: true
   perplexity: 30

@@ -27,32 +27,63 @@ import sys
 import time
 
 # name -> (what it changes, pae --set overrides, clusters --set overrides)
+# Every run starts from the paper's settings, whatever the config's defaults
+# (configs/bandai.yaml and default.yaml use the best variant); a variant's own
+# overrides come after them and win.
+PAPER_PAE = ["pae.input=position", "pae.hidden_channels=22",
+             "pae.latent_channels=8"]
 PAPER_CLUSTERS = ["clusters.features=afb", "clusters.frequency=raw",
-                  "clusters.outliers=none"]
+                  "clusters.fit=all", "clusters.outliers=none"]
+NO_BASELINES = ["clusters.ablation=false"]  # clusters-only variants
 VARIANTS = {
     "paper": ("the paper's settings: PAE on positions (67-d), C = 8, "
-              "k-means on z-scored [A, F, B]", [], PAPER_CLUSTERS),
+              "6,000 steps; k-means on z-scored [A, F, B] of every window",
+              [], PAPER_CLUSTERS),
     "log_f": ("[A, log F, B]", [],
-              ["clusters.features=afb", "clusters.frequency=log"]),
-    "speed": ("[A, A·F, B]: a channel's frequency weighted by its amplitude",
-              [], ["clusters.features=afb_speed", "clusters.frequency=raw"]),
-    "fit_train": ("k-means fitted on the train split only, the rest "
-                  "assigned", [], PAPER_CLUSTERS + ["clusters.fit=train"]),
-    "c5": ("C = 5 (DeepPhase's latest script)", ["pae.latent_channels=5"],
-           PAPER_CLUSTERS),
-    "c16": ("C = 16", ["pae.latent_channels=16"], PAPER_CLUSTERS),
+              ["clusters.features=afb", "clusters.frequency=log"] +
+              NO_BASELINES),
+    "speed": ("[A, A·F, B]: each channel's frequency weighted by its "
+              "amplitude", [],
+              ["clusters.features=afb_speed", "clusters.frequency=raw"] +
+              NO_BASELINES),
+    "fit_train": ("k-means (and its z-scoring) fitted on the train split "
+                  "only, the other windows assigned to the nearest centroid",
+                  [], PAPER_CLUSTERS + ["clusters.fit=train"] + NO_BASELINES),
+    "outliers": ("paper + 3σ outliers left out of the figures", [],
+                 PAPER_CLUSTERS[:-1] + ["clusters.outliers=sigma"] +
+                 NO_BASELINES),
+    "speed_outliers": ("speed + 3σ outliers left out of the figures", [],
+                       ["clusters.features=afb_speed",
+                        "clusters.frequency=raw", "clusters.outliers=sigma"] +
+                       NO_BASELINES),
+    "c5": ("C = 5 (DeepPhase's latest script): 15-d latent",
+           ["pae.latent_channels=5"], PAPER_CLUSTERS),
+    "c16": ("C = 16: 48-d latent", ["pae.latent_channels=16"],
+            PAPER_CLUSTERS),
+    "c5_speed": ("C = 5 and [A, A·F, B]", ["pae.latent_channels=5"],
+                 ["clusters.features=afb_speed", "clusters.frequency=raw",
+                  "clusters.outliers=sigma"] + NO_BASELINES),
+    "c16_speed": ("C = 16 and [A, A·F, B]", ["pae.latent_channels=16"],
+                  ["clusters.features=afb_speed", "clusters.frequency=raw",
+                   "clusters.outliers=sigma"] + NO_BASELINES),
     "steps_12k": ("PAE trained 12,000 steps instead of 6,000",
-                  ["pae.steps=12000"], PAPER_CLUSTERS),
+                  ["pae.steps=12000"], PAPER_CLUSTERS + NO_BASELINES),
     "velocity": ("PAE input: root + joint velocities (DeepPhase, 70-d)",
-                 ["pae.input=velocity"], PAPER_CLUSTERS),
+                 ["pae.input=velocity"], PAPER_CLUSTERS + NO_BASELINES),
     "position_velocity": ("PAE input: positions and velocities (133-d), "
                           "H = 44", ["pae.input=position_velocity",
                                      "pae.hidden_channels=44"],
-                          PAPER_CLUSTERS),
+                          PAPER_CLUSTERS + NO_BASELINES),
+    "position_velocity_speed": ("PAE on positions and velocities, "
+                                "[A, A·F, B], 3σ outliers",
+                                ["pae.input=position_velocity",
+                                 "pae.hidden_channels=44"],
+                                ["clusters.features=afb_speed",
+                                 "clusters.frequency=raw",
+                                 "clusters.outliers=sigma"] + NO_BASELINES),
 }
 # Baselines: ablation[] rows of the runs of this variant.
-BASELINE_VARIANT = "paper"
-BASELINES = ["pca_raw", "mean_std", "mean_std_pca", "afb_phase"]
+BASELINES = ["pca_raw", "mean_std", "mean_std_pca", "afb_phase", "afb_speed"]
 
 
 def parse_args():
@@ -60,6 +91,7 @@ def parse_args():
     ap.add_argument("--config", default="configs/bandai.yaml")
     ap.add_argument("--comand", default="build/comand")
     ap.add_argument("--root", default="runs/ablation-clusters")
+    ap.add_argument("--json", help="per-seed figures (ROOT/ablation.json)")
     ap.add_argument("--seeds", default="1,2,3,4,5")
     ap.add_argument("--variants", default=",".join(VARIANTS))
     ap.add_argument("--set", action="append", default=[],
@@ -78,7 +110,7 @@ def work_dir(root, config, pae_sets, extra, seed):
 
 def run_one(args, name, seed):
     _, pae_sets, cl_sets = VARIANTS[name]
-    sets = (pae_sets + cl_sets + args.set +
+    sets = (PAPER_PAE + pae_sets + PAPER_CLUSTERS + cl_sets + args.set +
             ["pae.seed=%d" % seed, "clusters.seed=%d" % seed,
              "clusters.score=test"])
     work = work_dir(args.root, args.config, pae_sets, args.set, seed)
@@ -123,14 +155,17 @@ def stat(values):
 
 
 def table(results, names, key, label_set):
-    rows = ["| variant | %s NMI | %s ARI | all-window NMI | name quality |"
-            % (label_set, label_set), "| --- | --- | --- | --- | --- |"]
+    rows = ["| variant | %s NMI | %s ARI | %s NMI, inliers | all-window NMI "
+            "| name quality |" % (label_set, label_set, label_set),
+            "| --- | --- | --- | --- | --- | --- |"]
     for name in names:
         per_seed = results[name]["seeds"]
         col = lambda m, s: stat([r[key][s].get(m) for r in per_seed])
         nq = stat([r["name_quality"] for r in per_seed])
-        rows.append("| %s | %s | %s | %s | %s |" % (
-            name, col("nmi", label_set), col("ari", label_set),
+        inl = stat([r[key].get(label_set + "_inliers", {}).get("nmi")
+                    for r in per_seed])
+        rows.append("| %s | %s | %s | %s | %s | %s |" % (
+            name, col("nmi", label_set), col("ari", label_set), inl,
             col("nmi", "all"), nq))
     return "\n".join(rows)
 
@@ -174,28 +209,33 @@ def main():
         print("cluster_ablation: %d PAE runs in %.0f s" % (total, time.time() - start))
         return
     os.makedirs(args.root, exist_ok=True)
-    with open(os.path.join(args.root, "ablation.json"), "w") as f:
+    json_path = args.json or os.path.join(args.root, "ablation.json")
+    with open(json_path, "w") as f:
         json.dump({"config": args.config, "seeds": seeds,
                    "results": results}, f, indent=1)
     print("\n## Variants (configured features; mean ± sample std over "
           "seeds %s)\n" % args.seeds)
     print(table(results, names, "configured", "test"))
-    if BASELINE_VARIANT in results:
-        base = {b: {"seeds": [{"configured": r[b], "name_quality": None}
-                              for r in results[BASELINE_VARIANT]["seeds"]
-                              if b in r]}
-                for b in BASELINES}
-        base = {b: v for b, v in base.items() if v["seeds"]}
+    base, base_names = {}, []
+    for name in names:
+        for b in BASELINES:
+            per = [{"configured": r[b], "name_quality": None}
+                   for r in results[name]["seeds"] if b in r]
+            if per:
+                label = "%s (%s, %d-d)" % (b, name, per[0]["configured"]
+                                           ["test"].get("dims", 0))
+                base[label] = {"seeds": per}
+                base_names.append(label)
+    if base:
         print("\n## Baselines (k-means on the same windows, seeds %s)\n"
               % args.seeds)
-        print(table(base, list(base), "configured", "test"))
+        print(table(base, base_names, "configured", "test"))
     print("\n## Commands\n")
     for name in names:
         print("- `%s`: %s; `%s`" % (name, results[name]["doc"],
                                     results[name]["command"]))
     print("\ncluster_ablation: %d runs in %.0f s; per-seed figures in %s"
-          % (total, time.time() - start,
-             os.path.join(args.root, "ablation.json")))
+          % (total, time.time() - start, json_path))
 
 
 if __name__ == "__main__":

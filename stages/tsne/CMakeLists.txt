@@ -6,6 +6,7 @@ pkg_check_modules(CAIRO REQUIRED IMPORTED_TARGET cairo)
 
 comand_add_library(NAME comand_tsne
   SRCS
+    cairo_png.cc
     scatter_plot.cc
     stick_figures.cc
     tsne.cc
