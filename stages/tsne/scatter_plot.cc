@@ -8,9 +8,8 @@
 
 #include <cairo.h>
 
-#include "stages/tsne/cairo_png.h"
-
 #include "pipeline/core/error.h"
+#include "stages/tsne/cairo_png.h"
 
 namespace comand::tsne {
 namespace {

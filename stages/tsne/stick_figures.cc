@@ -6,9 +6,8 @@
 
 #include <cairo.h>
 
-#include "stages/tsne/cairo_png.h"
-
 #include "pipeline/core/error.h"
+#include "stages/tsne/cairo_png.h"
 
 namespace comand::tsne {
 namespace {

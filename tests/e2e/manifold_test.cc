@@ -98,10 +98,10 @@ TEST(Manifold, SmokeRunsToLatentsAndReusesEverything) {
   auto with_pae_seed = [&](int seed) {
     std::vector<std::string> sets = kSmall;
     sets.push_back("pae.seed=" + std::to_string(seed));
-    const auto r = testing::RunComand(
-        "run " + Smoke() + " --workdir " + work + " --until pae --set " +
-        sets[0] + " --set " + sets[1] + " --set " + sets[2] + " --set " +
-        sets[3]);
+    const auto r =
+        testing::RunComand("run " + Smoke() + " --workdir " + work +
+                           " --until pae --set " + sets[0] + " --set " +
+                           sets[1] + " --set " + sets[2] + " --set " + sets[3]);
     EXPECT_EQ(r.status, 0) << r.output;
     EXPECT_NE(r.output.find("1 stages ran, 2 reused"), std::string::npos)
         << r.output;

@@ -61,10 +61,10 @@ torch::Tensor PaeData::Gather(const stages::WindowSet& set,
   std::vector<float> flat = stages::GatherWindows(
       features, store.mean, store.std, set, indices, window_length, channels);
   const int64_t n = static_cast<int64_t>(indices.size());
-  torch::Tensor t =
-      torch::from_blob(flat.data(),
-                       {n, static_cast<int64_t>(channels.size()), window_length},
-                       torch::kFloat32);
+  torch::Tensor t = torch::from_blob(
+      flat.data(),
+      {n, static_cast<int64_t>(channels.size()), window_length},
+      torch::kFloat32);
   return t.to(device, /*non_blocking=*/false, /*copy=*/true);
 }
 

@@ -97,11 +97,11 @@ TEST(Windows, GatherReadsTheNamedChannels) {
   ASSERT_EQ(both.size(), 133u);
   EXPECT_EQ(both[67], 193);
   EXPECT_THROW(PaeInputChannels("rotation"), std::invalid_argument);
-  EXPECT_EQ(ReadPaeOptions(Config::FromString("x.yaml",
-                                              "pae:\n  input: velocity\n")
-                               .Section("pae"))
-                .input_channels,
-            70);
+  EXPECT_EQ(
+      ReadPaeOptions(Config::FromString("x.yaml", "pae:\n  input: velocity\n")
+                         .Section("pae"))
+          .input_channels,
+      70);
 }
 
 TEST(WindowsStage, RejectsEvenWindowAndZeroStride) {
