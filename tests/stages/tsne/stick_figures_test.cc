@@ -9,25 +9,15 @@
 
 #include "pipeline/core/error.h"
 #include "pipeline/core/file_util.h"
+#include "tests/stages/tsne/png_test_util.h"
 
 namespace comand::tsne {
 namespace {
 
 namespace fs = std::filesystem;
 
-std::string TestDir(const std::string& name) {
-  const fs::path dir = fs::temp_directory_path() / "comand_test" / name;
-  fs::remove_all(dir);
-  fs::create_directories(dir);
-  return dir.string();
-}
-
-uint32_t BigEndian32(const std::string& bytes, size_t offset) {
-  uint32_t v = 0;
-  for (size_t k = 0; k < 4; ++k)
-    v = (v << 8) | static_cast<unsigned char>(bytes[offset + k]);
-  return v;
-}
+using testing::BigEndian32;
+using testing::TestDir;
 
 // A three-joint figure: a body and one arm.
 RowMatrixXf Figure(float arm) {
